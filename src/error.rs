@@ -1,0 +1,105 @@
+//! The crate-wide error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in vitreous.
+///
+/// Messages are lowercase, name the SDK parameter (or the file position) and
+/// carry the offending value.
+///
+/// ```
+/// use vitreous::{Error, Plane};
+///
+/// let err = Plane::from_coefficients([0.0, 0.0, 0.0, 1.0]).unwrap_err();
+/// assert!(matches!(err, Error::InvalidParameter { .. }));
+/// assert!(err.to_string().starts_with("plane_coefficients"));
+/// ```
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A parameter is outside its documented range.
+    #[error("{name} {message}")]
+    InvalidParameter {
+        /// The SDK name of the parameter, e.g. `distance_threshold`.
+        name: &'static str,
+        /// What is wrong with it, including the value given.
+        message: String,
+    },
+
+    /// An input cloud holds a NaN or infinite position.
+    #[error("point_cloud has a non-finite position at index {index}: {position:?}")]
+    NonFinitePoint {
+        /// Index of the first non-finite position.
+        index: usize,
+        /// The offending position.
+        position: [f32; 3],
+    },
+
+    /// Attribute arrays whose length differs from the positions.
+    #[error("{attribute} has {got} entries but the cloud has {expected} positions")]
+    AttributeLength {
+        /// `normals` or `colors`.
+        attribute: &'static str,
+        /// Number of positions.
+        expected: usize,
+        /// Number of attribute entries given.
+        got: usize,
+    },
+
+    /// An index passed to a selection is out of range.
+    #[error("indices[{position}] = {index} is out of range for a cloud of {len} points")]
+    IndexOutOfRange {
+        /// Where in the index list the bad index stands.
+        position: usize,
+        /// The index itself.
+        index: usize,
+        /// Number of points in the cloud.
+        len: usize,
+    },
+
+    /// The operation needs at least one point.
+    #[error("point_cloud is empty: {operation} needs at least one point")]
+    EmptyCloud {
+        /// The operation that was asked for.
+        operation: &'static str,
+    },
+
+    /// A PLY file (or byte stream) that cannot be read as a point cloud.
+    #[error("{source_name}: {message}")]
+    Ply {
+        /// The path, or `<bytes>` / `<reader>` for in-memory input.
+        source_name: String,
+        /// Where in the file and what went wrong.
+        message: String,
+    },
+
+    /// An I/O error while reading or writing a file.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file concerned.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+/// `Result` with the crate's [`Error`].
+///
+/// ```
+/// fn centre(cloud: &vitreous::PointCloud) -> vitreous::Result<[f64; 3]> {
+///     vitreous::calculate_point_cloud_centroid(cloud)
+/// }
+/// assert!(centre(&vitreous::PointCloud::default()).is_err());
+/// ```
+pub type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// An [`Error::InvalidParameter`] for the parameter `name`.
+    pub(crate) fn parameter(name: &'static str, message: impl Into<String>) -> Self {
+        Error::InvalidParameter {
+            name,
+            message: message.into(),
+        }
+    }
+}

@@ -1,0 +1,196 @@
+//! The binary payload (either byte order): fixed-stride rows decoded in
+//! parallel work units, list-bearing rows walked one by one, every length
+//! checked against the bytes that remain before anything is reserved.
+
+use super::header::{Element, Format, Header, PropertyKind};
+use super::scalar::Scalar;
+use super::vertex::{VertexBuffers, VertexLayout};
+use crate::cloud::PointCloud;
+use crate::parallel::{self, CHUNK_LEN};
+
+/// Reads the vertex element `vertex` of a binary file and checks that every
+/// other element is complete.
+///
+/// # Errors
+/// A message naming the element, row and property where the payload ends
+/// early or holds a negative list length.
+pub(crate) fn read_binary(bytes: &[u8], header: &Header, vertex: usize) -> Result<PointCloud, String> {
+    let big_endian = header.format == Format::BinaryBigEndian;
+    let layout = VertexLayout::new(&header.elements[vertex])?;
+    let mut offset = header.payload_start;
+    let mut cloud = None;
+    for (index, element) in header.elements.iter().enumerate() {
+        if index == vertex {
+            let (points, end) = read_vertices(bytes, offset, element, &layout, big_endian)?;
+            cloud = Some(points);
+            offset = end;
+        } else {
+            offset = skip_element(bytes, offset, element, big_endian)?;
+        }
+    }
+    Ok(cloud.expect("the vertex element is one of the elements"))
+}
+
+/// The offset just past `element`'s rows starting at `offset`.
+fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool) -> Result<usize, String> {
+    check_room(bytes, offset, element)?;
+    if let Some(size) = element.fixed_row_size() {
+        return Ok(offset + size * element.count as usize);
+    }
+    let mut offset = offset;
+    let mut scalars = Vec::new();
+    for row in 0..element.count as usize {
+        offset = walk_row(bytes, offset, element, row, big_endian, &mut scalars)?;
+    }
+    Ok(offset)
+}
+
+/// Checks that `element.count` rows of at least the element's minimum row
+/// size fit in what remains, so no count can make the reader reserve or
+/// loop for more than the file holds.
+fn check_room(bytes: &[u8], offset: usize, element: &Element) -> Result<(), String> {
+    let remaining = bytes.len().saturating_sub(offset) as u64;
+    let needed = (element.min_row_size() as u64).checked_mul(element.count);
+    match needed {
+        Some(needed) if needed <= remaining => Ok(()),
+        _ => Err(format!(
+            "element '{}' declares {} rows of at least {} bytes but only {remaining} bytes remain at offset {offset}",
+            element.name,
+            element.count,
+            element.min_row_size()
+        )),
+    }
+}
+
+/// Walks one row from `offset`, recording in `scalars` the (offset, type) of
+/// each scalar property, in declaration order with lists as `None`; returns
+/// the offset past the row.
+fn walk_row(
+    bytes: &[u8],
+    mut offset: usize,
+    element: &Element,
+    row: usize,
+    big_endian: bool,
+    scalars: &mut Vec<Option<(usize, Scalar)>>,
+) -> Result<usize, String> {
+    scalars.clear();
+    for property in &element.properties {
+        let early_end = || {
+            format!(
+                "element '{}' row {row}: property '{}': payload ends early at offset {offset}",
+                element.name, property.name
+            )
+        };
+        match property.kind {
+            PropertyKind::Scalar(scalar) => {
+                scalars.push(Some((offset, scalar)));
+                offset = offset
+                    .checked_add(scalar.size())
+                    .filter(|end| *end <= bytes.len())
+                    .ok_or_else(early_end)?;
+            }
+            PropertyKind::List { count, item } => {
+                scalars.push(None);
+                let count_end = offset + count.size();
+                let raw = bytes.get(offset..count_end).ok_or_else(early_end)?;
+                let length = count.decode(raw, big_endian);
+                if length < 0.0 {
+                    return Err(format!(
+                        "element '{}' row {row}: property '{}': negative list length {length}",
+                        element.name, property.name
+                    ));
+                }
+                offset = (length as usize)
+                    .checked_mul(item.size())
+                    .and_then(|size| count_end.checked_add(size))
+                    .filter(|end| *end <= bytes.len())
+                    .ok_or_else(early_end)?;
+            }
+        }
+    }
+    Ok(offset)
+}
+
+/// Decodes the vertex rows starting at `offset`; returns the cloud and the
+/// offset past the rows.
+fn read_vertices(
+    bytes: &[u8],
+    offset: usize,
+    element: &Element,
+    layout: &VertexLayout,
+    big_endian: bool,
+) -> Result<(PointCloud, usize), String> {
+    check_room(bytes, offset, element)?;
+    let count = element.count as usize;
+    let mut buffers = layout.buffers(count);
+    let end = match element.fixed_row_size() {
+        Some(stride) => {
+            let payload = &bytes[offset..offset + stride * count];
+            decode_fixed_rows(payload, stride, element, layout, big_endian, &mut buffers);
+            offset + stride * count
+        }
+        None => decode_walked_rows(bytes, offset, element, layout, big_endian, &mut buffers)?,
+    };
+    Ok((buffers.into_cloud(), end))
+}
+
+/// Fixed-stride rows, decoded in parallel work units of `CHUNK_LEN` rows.
+fn decode_fixed_rows(
+    payload: &[u8],
+    stride: usize,
+    element: &Element,
+    layout: &VertexLayout,
+    big_endian: bool,
+    buffers: &mut VertexBuffers,
+) {
+    let mut field_offsets = Vec::with_capacity(element.properties.len());
+    let mut offset = 0;
+    for property in &element.properties {
+        field_offsets.push(offset);
+        if let PropertyKind::Scalar(scalar) = property.kind {
+            offset += scalar.size();
+        }
+    }
+    let scalar_of = |index: usize| match element.properties[index].kind {
+        PropertyKind::Scalar(scalar) => scalar,
+        PropertyKind::List { .. } => unreachable!("fixed rows hold no lists"),
+    };
+    let fields: Vec<(usize, Scalar)> = (0..element.properties.len())
+        .map(|index| (field_offsets[index], scalar_of(index)))
+        .collect();
+    let parts: Vec<_> = buffers
+        .chunks()
+        .into_iter()
+        .zip(payload.chunks(CHUNK_LEN * stride.max(1)))
+        .collect();
+    parallel::map_parts(parts, |_, (mut slots, rows)| {
+        for row in 0..slots.len() {
+            let bytes = &rows[row * stride..(row + 1) * stride];
+            layout.store(&mut slots, row, |index| {
+                let (start, scalar) = fields[index];
+                scalar.decode(&bytes[start..start + scalar.size()], big_endian)
+            });
+        }
+    });
+}
+
+/// Rows with lists, walked one by one; returns the offset past the rows.
+fn decode_walked_rows(
+    bytes: &[u8],
+    mut offset: usize,
+    element: &Element,
+    layout: &VertexLayout,
+    big_endian: bool,
+    buffers: &mut VertexBuffers,
+) -> Result<usize, String> {
+    let mut slots = buffers.all();
+    let mut scalars = Vec::with_capacity(element.properties.len());
+    for row in 0..element.count as usize {
+        offset = walk_row(bytes, offset, element, row, big_endian, &mut scalars)?;
+        layout.store(&mut slots, row, |index| {
+            let (start, scalar) = scalars[index].expect("layout roles are scalars");
+            scalar.decode(&bytes[start..start + scalar.size()], big_endian)
+        });
+    }
+    Ok(offset)
+}

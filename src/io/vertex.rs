@@ -1,0 +1,169 @@
+//! Which vertex properties are positions, normals and colours, and the
+//! buffers the payload readers decode them into.
+
+use nalgebra::{Point3, Vector3};
+
+use super::header::{Element, PropertyKind};
+use super::scalar::Scalar;
+use crate::cloud::PointCloud;
+use crate::parallel::CHUNK_LEN;
+
+/// The vertex properties that make up a point (indices into the element's
+/// property list) and their types.
+#[derive(Debug, Clone)]
+pub(crate) struct VertexLayout {
+    pub(crate) position: [(usize, Scalar); 3],
+    pub(crate) normal: Option<[(usize, Scalar); 3]>,
+    pub(crate) color: Option<[(usize, Scalar); 3]>,
+}
+
+impl VertexLayout {
+    /// Finds `x y z`, `nx ny nz` and `red green blue` (or `diffuse_red ...`);
+    /// normals and colours are read only when all three are present.
+    ///
+    /// # Errors
+    /// A missing coordinate, or a role property declared as a list.
+    pub(crate) fn new(element: &Element) -> Result<Self, String> {
+        let find = |names: [&str; 3]| -> Result<Option<[(usize, Scalar); 3]>, String> {
+            let mut found = [(0, Scalar::U8); 3];
+            for (slot, name) in found.iter_mut().zip(names) {
+                let Some(index) = element.properties.iter().position(|p| p.name == name) else {
+                    return Ok(None);
+                };
+                match element.properties[index].kind {
+                    PropertyKind::Scalar(scalar) => *slot = (index, scalar),
+                    PropertyKind::List { .. } => {
+                        return Err(format!("element '{}': property '{name}' is a list", element.name));
+                    }
+                }
+            }
+            Ok(Some(found))
+        };
+        let position = find(["x", "y", "z"])?.ok_or_else(|| {
+            let missing: Vec<_> = ["x", "y", "z"]
+                .into_iter()
+                .filter(|name| !element.properties.iter().any(|p| p.name == *name))
+                .collect();
+            format!(
+                "element '{}' has no property {}",
+                element.name,
+                missing.join(", ")
+            )
+        })?;
+        let color = match find(["red", "green", "blue"])? {
+            Some(color) => Some(color),
+            None => find(["diffuse_red", "diffuse_green", "diffuse_blue"])?,
+        };
+        Ok(VertexLayout {
+            position,
+            normal: find(["nx", "ny", "nz"])?,
+            color,
+        })
+    }
+
+    /// Empty buffers for `count` points with the attributes this layout has.
+    pub(crate) fn buffers(&self, count: usize) -> VertexBuffers {
+        VertexBuffers {
+            positions: vec![Point3::origin(); count],
+            normals: self.normal.map(|_| vec![Vector3::zeros(); count]),
+            colors: self.color.map(|_| vec![[0; 3]; count]),
+        }
+    }
+
+    /// Stores point `row` of `slots`, reading property `i` as `value(i)`.
+    #[inline]
+    pub(crate) fn store(&self, slots: &mut VertexSlots<'_>, row: usize, value: impl Fn(usize) -> f64) {
+        let [x, y, z] = self.position.map(|(index, _)| value(index) as f32);
+        slots.positions[row] = Point3::new(x, y, z);
+        if let (Some(normals), Some(normal)) = (slots.normals.as_deref_mut(), self.normal) {
+            let [x, y, z] = normal.map(|(index, _)| value(index) as f32);
+            normals[row] = Vector3::new(x, y, z);
+        }
+        if let (Some(colors), Some(color)) = (slots.colors.as_deref_mut(), self.color) {
+            colors[row] = color.map(|(index, scalar)| color_channel(value(index), scalar));
+        }
+    }
+}
+
+/// One colour channel as a byte: `uchar` as is; floats in [0, 1] scaled by
+/// 255; `ushort` (16-bit colour) scaled by 255/65535; other integer types
+/// clamped to 0..=255. Every result is rounded and clamped.
+fn color_channel(value: f64, scalar: Scalar) -> u8 {
+    let scaled = match scalar {
+        Scalar::F32 | Scalar::F64 => value * 255.0,
+        Scalar::U16 => value / 257.0,
+        _ => value,
+    };
+    if scaled.is_nan() {
+        0
+    } else {
+        scaled.round().clamp(0.0, 255.0) as u8
+    }
+}
+
+/// The decoded vertex attributes.
+pub(crate) struct VertexBuffers {
+    positions: Vec<Point3<f32>>,
+    normals: Option<Vec<Vector3<f32>>>,
+    colors: Option<Vec<[u8; 3]>>,
+}
+
+/// Mutable views of the rows of one work unit of [`VertexBuffers`].
+pub(crate) struct VertexSlots<'a> {
+    positions: &'a mut [Point3<f32>],
+    normals: Option<&'a mut [Vector3<f32>]>,
+    colors: Option<&'a mut [[u8; 3]]>,
+}
+
+impl VertexSlots<'_> {
+    /// Number of rows in this work unit.
+    pub(crate) fn len(&self) -> usize {
+        self.positions.len()
+    }
+}
+
+impl VertexBuffers {
+    /// Views of consecutive work units of `CHUNK_LEN` rows each.
+    pub(crate) fn chunks(&mut self) -> Vec<VertexSlots<'_>> {
+        let mut normals = self.normals.as_deref_mut().map(|n| n.chunks_mut(CHUNK_LEN));
+        let mut colors = self.colors.as_deref_mut().map(|c| c.chunks_mut(CHUNK_LEN));
+        self.positions
+            .chunks_mut(CHUNK_LEN)
+            .map(|positions| VertexSlots {
+                positions,
+                normals: normals.as_mut().and_then(Iterator::next),
+                colors: colors.as_mut().and_then(Iterator::next),
+            })
+            .collect()
+    }
+
+    /// A single view of every row.
+    pub(crate) fn all(&mut self) -> VertexSlots<'_> {
+        VertexSlots {
+            positions: &mut self.positions,
+            normals: self.normals.as_deref_mut(),
+            colors: self.colors.as_deref_mut(),
+        }
+    }
+
+    /// The cloud these buffers hold.
+    pub(crate) fn into_cloud(self) -> PointCloud {
+        PointCloud::from_parts(self.positions, self.normals, self.colors)
+            .expect("the buffers are allocated with one length")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn colour_channels_scale_by_type() {
+        assert_eq!(color_channel(200.0, Scalar::U8), 200);
+        assert_eq!(color_channel(0.5, Scalar::F32), 128);
+        assert_eq!(color_channel(2.0, Scalar::F64), 255);
+        assert_eq!(color_channel(65535.0, Scalar::U16), 255);
+        assert_eq!(color_channel(-5.0, Scalar::I8), 0);
+        assert_eq!(color_channel(f64::NAN, Scalar::F32), 0);
+    }
+}

@@ -1,0 +1,95 @@
+//! Orthogonal projection of a cloud onto a plane.
+
+use nalgebra::{Point3, Vector3};
+
+use crate::cloud::{PointCloud, first_non_finite, is_finite};
+use crate::error::Result;
+use crate::noise::WhiteNoise;
+use crate::parallel;
+use crate::plane::Plane;
+
+impl PointCloud {
+    /// Every point moved to its closest point on `plane`, one-to-one and in
+    /// input order, optionally with seeded Gaussian noise on each coordinate.
+    ///
+    /// Each projection is computed in f64 from the f32 input and rounded once
+    /// to f32 (noise, when asked for, is added before that rounding). Colours
+    /// are kept; normals, where the cloud has them, become the plane's unit
+    /// normal. An empty cloud gives an empty cloud.
+    ///
+    /// # Errors
+    /// [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) naming the first
+    /// NaN or infinite position.
+    ///
+    /// ```
+    /// use nalgebra::Point3;
+    /// use vitreous::{Plane, PointCloud};
+    ///
+    /// let cloud = PointCloud::new(vec![Point3::new(1.0, 2.0, 3.0)]);
+    /// let plane = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?;
+    /// let flat = cloud.project_onto_plane(&plane, None)?;
+    /// assert_eq!(flat.positions()[0], Point3::new(1.0, 2.0, 0.0));
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn project_onto_plane(&self, plane: &Plane, noise: Option<WhiteNoise>) -> Result<PointCloud> {
+        self.clone().into_projected_onto_plane(plane, noise)
+    }
+
+    /// [`PointCloud::project_onto_plane`] reusing this cloud's buffers: no
+    /// allocation, which at 10M points saves most of the time a fresh buffer
+    /// costs in page faults.
+    ///
+    /// # Errors
+    /// As [`PointCloud::project_onto_plane`]; the cloud is consumed either way.
+    ///
+    /// ```
+    /// use nalgebra::Point3;
+    /// use vitreous::{Plane, PointCloud, WhiteNoise};
+    ///
+    /// let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 3.0); 4]);
+    /// let plane = Plane::from_point_normal([0.0, 0.0, 1.0], [0.0, 0.0, 1.0])?;
+    /// let noisy = cloud.into_projected_onto_plane(&plane, Some(WhiteNoise::new(0.01, 7)?))?;
+    /// assert!(noisy.positions().iter().all(|p| (p.z - 1.0).abs() < 0.1));
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn into_projected_onto_plane(
+        mut self,
+        plane: &Plane,
+        noise: Option<WhiteNoise>,
+    ) -> Result<PointCloud> {
+        let results = parallel::map_chunks_mut(self.positions_mut(), |chunk_index, chunk| {
+            project_chunk(plane, noise, chunk_index, chunk)
+        });
+        first_non_finite(self.positions(), results)?;
+        let normal = plane.normal();
+        self.fill_normals(Vector3::new(normal.x as f32, normal.y as f32, normal.z as f32));
+        Ok(self)
+    }
+}
+
+/// Projects one work unit in place; `Err` holds the index of its first
+/// non-finite point (left unchanged, as is everything after it).
+fn project_chunk(
+    plane: &Plane,
+    noise: Option<WhiteNoise>,
+    chunk_index: usize,
+    chunk: &mut [Point3<f32>],
+) -> std::result::Result<(), usize> {
+    let start = chunk_index * parallel::CHUNK_LEN;
+    let mut sampler = noise.map(|noise| noise.chunk_sampler(chunk_index));
+    for (offset, point) in chunk.iter_mut().enumerate() {
+        if !is_finite(point) {
+            return Err(start + offset);
+        }
+        let [x, y, z] = plane.project_f32(point);
+        *point = match sampler.as_mut() {
+            None => Point3::new(x as f32, y as f32, z as f32),
+            Some(sampler) => Point3::new(
+                (x + sampler.sample()) as f32,
+                (y + sampler.sample()) as f32,
+                (z + sampler.sample()) as f32,
+            ),
+        };
+    }
+    Ok(())
+}
