@@ -20,3 +20,62 @@ pub fn shared_data(relative: &str) -> Option<PathBuf> {
     eprintln!("skipping: {} is not present", path.display());
     None
 }
+
+use nalgebra::{Point3, Vector3};
+use proptest::prelude::*;
+use vitreous::PointCloud;
+
+/// Finite f32 coordinates of mixed magnitude, up to `scale`.
+pub fn coordinate(scale: f32) -> impl Strategy<Value = f32> {
+    prop_oneof![-scale..scale, -1.0f32..1.0, Just(0.0f32)]
+}
+
+/// Clouds of up to `max_len` finite points with random attribute sets.
+pub fn cloud(max_len: usize, scale: f32) -> impl Strategy<Value = PointCloud> {
+    let point = (coordinate(scale), coordinate(scale), coordinate(scale)).prop_map(|(x, y, z)| Point3::new(x, y, z));
+    (prop::collection::vec(point, 0..max_len), any::<bool>(), any::<bool>()).prop_map(
+        |(positions, with_normals, with_colors)| {
+            let n = positions.len();
+            let normals = with_normals.then(|| (0..n).map(|i| Vector3::new(i as f32, 1.0, -1.0)).collect());
+            let colors = with_colors.then(|| (0..n).map(|i| [i as u8, (i / 256) as u8, 7]).collect());
+            PointCloud::from_parts(positions, normals, colors).unwrap()
+        },
+    )
+}
+
+/// Plane coefficients `[a, b, c, d]` with a normal far from zero, unnormalised.
+pub fn plane_coefficients(offset_scale: f64) -> impl Strategy<Value = [f64; 4]> {
+    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -offset_scale..offset_scale, 0.01f64..100.0)
+        .prop_filter("normal far from zero", |(a, b, c, _, _)| a * a + b * b + c * c > 0.01)
+        .prop_map(|(a, b, c, d, k)| [a * k, b * k, c * k, d * k])
+}
+
+/// The f64 reference: unit normal and offset of `coefficients`.
+pub fn reference_plane(coefficients: [f64; 4]) -> ([f64; 3], f64) {
+    let [a, b, c, d] = coefficients;
+    let length = (a * a + b * b + c * c).sqrt();
+    ([a / length, b / length, c / length], d / length)
+}
+
+/// f64 signed distance of an f32 point to the reference plane.
+pub fn reference_distance(plane: &([f64; 3], f64), p: &Point3<f32>) -> f64 {
+    let ([a, b, c], d) = *plane;
+    a * f64::from(p.x) + b * f64::from(p.y) + c * f64::from(p.z) + d
+}
+
+/// Runs `f` inside a rayon pool of `threads` threads.
+pub fn with_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
+    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(f)
+}
+
+/// Every byte of a cloud, for comparing results bit for bit.
+pub fn cloud_bytes(cloud: &PointCloud) -> Vec<u32> {
+    let mut bits: Vec<u32> = cloud.positions().iter().flat_map(|p| p.iter().map(|v| v.to_bits())).collect();
+    if let Some(normals) = cloud.normals() {
+        bits.extend(normals.iter().flat_map(|n| n.iter().map(|v| v.to_bits())));
+    }
+    if let Some(colors) = cloud.colors() {
+        bits.extend(colors.iter().map(|c| u32::from_le_bytes([c[0], c[1], c[2], 0])));
+    }
+    bits
+}
