@@ -1,6 +1,7 @@
 //! The ascii payload: one row a line (LF, CRLF or CR; blank lines skipped),
 //! values separated by spaces or tabs. Vertex rows are split into work units
-//! by a fast line scan and parsed in parallel.
+//! by a fast line scan and parsed in parallel. Every loop over a declared
+//! count consumes a line per row, so it ends with the file.
 
 use super::header::{Element, Header, PropertyKind};
 use super::vertex::{VertexLayout, VertexSlots};
@@ -21,7 +22,6 @@ pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> Result
         if element.properties.is_empty() {
             continue;
         }
-        check_room(bytes, lines.offset, element)?;
         if index == vertex {
             cloud = Some(read_vertices(&mut lines, element, &layout)?);
         } else {
@@ -34,21 +34,6 @@ pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> Result
     Ok(cloud.unwrap_or_else(|| PointCloud::new(Vec::new())))
 }
 
-/// Every ascii row with properties takes at least two bytes per scalar (a
-/// digit and a separator); a count that cannot fit is refused before any
-/// buffer is reserved for it.
-fn check_room(bytes: &[u8], offset: usize, element: &Element) -> Result<(), String> {
-    let remaining = bytes.len().saturating_sub(offset) as u64;
-    let min_row = 2 * element.properties.len() as u64;
-    match min_row.checked_mul(element.count) {
-        Some(needed) if needed <= remaining + 1 => Ok(()),
-        _ => Err(format!(
-            "element '{}' declares {} rows but only {remaining} bytes remain",
-            element.name, element.count
-        )),
-    }
-}
-
 fn early_end(element: &Element, row: usize) -> String {
     format!(
         "element '{}' row {row}: file ends early ({} rows declared)",
@@ -57,13 +42,15 @@ fn early_end(element: &Element, row: usize) -> String {
 }
 
 /// Finds the work units of the vertex rows, then parses them in parallel.
+/// The scan meets the end of the file before any buffer is reserved, so a
+/// count the file cannot hold costs nothing.
 fn read_vertices(
     lines: &mut Lines<'_>,
     element: &Element,
     layout: &VertexLayout,
 ) -> Result<PointCloud, String> {
     let count = element.count as usize;
-    let mut unit_starts = Vec::with_capacity(count.div_ceil(CHUNK_LEN) + 1);
+    let mut unit_starts = Vec::new();
     for row in 0..count {
         if row % CHUNK_LEN == 0 {
             unit_starts.push(lines.offset);
