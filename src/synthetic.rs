@@ -237,3 +237,18 @@ impl SceneRng {
         }
     }
 }
+
+/// The sample files shipped in the crate's `data/` folder, by file name, as
+/// `examples/make_sample_data.rs` writes them (binary little-endian PLY).
+///
+/// ```
+/// let scenes = vitreous::synthetic::sample_scenes();
+/// assert_eq!(scenes[0].0, "can_vertical_3_downsampled.ply");
+/// ```
+#[must_use]
+pub fn sample_scenes() -> Vec<(&'static str, PointCloud)> {
+    vec![
+        ("can_vertical_3_downsampled.ply", tabletop_cans(60_000, 3)),
+        ("engine_parts_0.ply", engine_parts(50_000, 0)),
+    ]
+}

@@ -13,7 +13,11 @@ use vitreous::{
 /// Whether `value` is within 1e-6 (relative to the point's magnitude) of `boundary`,
 /// where f32 inputs may fairly go either way.
 fn near_boundary(value: f64, boundary: f64, p: &Point3<f32>, offset: f64) -> bool {
-    let magnitude = p.iter().map(|v| f64::from(v.abs())).fold(offset.abs(), f64::max).max(1.0);
+    let magnitude = p
+        .iter()
+        .map(|v| f64::from(v.abs()))
+        .fold(offset.abs(), f64::max)
+        .max(1.0);
     (value - boundary).abs() <= 1e-6 * magnitude
 }
 
@@ -111,8 +115,18 @@ fn threshold_is_inclusive_on_both_sides() {
 #[test]
 fn plane_points_go_to_the_positive_side() {
     let cloud = PointCloud::new(vec![Point3::new(1.0, 2.0, 0.0)]);
-    assert_eq!(filter_point_cloud_using_plane_splitting(&cloud, [0.0, 0.0, 1.0, 0.0], true).unwrap().len(), 1);
-    assert_eq!(filter_point_cloud_using_plane_splitting(&cloud, [0.0, 0.0, 1.0, 0.0], false).unwrap().len(), 0);
+    assert_eq!(
+        filter_point_cloud_using_plane_splitting(&cloud, [0.0, 0.0, 1.0, 0.0], true)
+            .unwrap()
+            .len(),
+        1
+    );
+    assert_eq!(
+        filter_point_cloud_using_plane_splitting(&cloud, [0.0, 0.0, 1.0, 0.0], false)
+            .unwrap()
+            .len(),
+        0
+    );
 }
 
 #[test]
@@ -128,20 +142,34 @@ fn filters_carry_normals_and_colours() {
     assert!(floor.len() > 2_000 && floor.len() < cloud.len());
     let plane = Plane::from_point_normal([0.0; 3], [0.0, 0.0, 1.0]).unwrap();
     let kept = cloud.plane_distance_indices(&plane, 2.0).unwrap();
-    assert_eq!(floor.normals().unwrap(), cloud.select(&kept).unwrap().normals().unwrap());
-    assert_eq!(floor.colors().unwrap(), cloud.select(&kept).unwrap().colors().unwrap());
+    assert_eq!(
+        floor.normals().unwrap(),
+        cloud.select(&kept).unwrap().normals().unwrap()
+    );
+    assert_eq!(
+        floor.colors().unwrap(),
+        cloud.select(&kept).unwrap().colors().unwrap()
+    );
 }
 
 #[test]
 fn the_docs_thresholds_behave_as_the_docs_say() {
     let scene = vitreous::synthetic::tabletop_cans(50_000, 11);
     let table = Plane::from_coefficients(vitreous::synthetic::TABLE_PLANE).unwrap();
-    let tight = filter_point_cloud_using_plane_proximity(&scene, vitreous::synthetic::TABLE_PLANE, 4.0).unwrap();
-    let loose = filter_point_cloud_using_plane_proximity(&scene, vitreous::synthetic::TABLE_PLANE, 50.0).unwrap();
+    let tight =
+        filter_point_cloud_using_plane_proximity(&scene, vitreous::synthetic::TABLE_PLANE, 4.0).unwrap();
+    let loose =
+        filter_point_cloud_using_plane_proximity(&scene, vitreous::synthetic::TABLE_PLANE, 50.0).unwrap();
     let height = |p: &Point3<f32>| table.signed_distance(p.cast::<f64>());
     assert!(tight.positions().iter().all(|p| height(p).abs() <= 4.0));
-    assert!(loose.positions().iter().any(|p| height(p) > 40.0), "the cans' lower halves remain");
-    assert!(loose.positions().iter().all(|p| height(p) > -50.0), "the outliers below are gone");
+    assert!(
+        loose.positions().iter().any(|p| height(p) > 40.0),
+        "the cans' lower halves remain"
+    );
+    assert!(
+        loose.positions().iter().all(|p| height(p) > -50.0),
+        "the outliers below are gone"
+    );
     assert!(scene.positions().iter().any(|p| height(p) < -60.0));
 }
 
@@ -149,17 +177,39 @@ fn the_docs_thresholds_behave_as_the_docs_say() {
 fn bad_parameters_name_the_sdk_parameter() {
     let cloud = PointCloud::new(vec![Point3::origin()]);
     for threshold in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        let error = filter_point_cloud_using_plane_proximity(&cloud, [0.0, 0.0, 1.0, 0.0], threshold).unwrap_err();
-        assert!(error.to_string().starts_with("distance_threshold must be finite and > 0, got"), "{error}");
+        let error =
+            filter_point_cloud_using_plane_proximity(&cloud, [0.0, 0.0, 1.0, 0.0], threshold).unwrap_err();
+        assert!(
+            error
+                .to_string()
+                .starts_with("distance_threshold must be finite and > 0, got"),
+            "{error}"
+        );
     }
     let error = filter_point_cloud_using_plane_proximity(&cloud, [0.0, 0.0, 1.0, 0.0], -1.0).unwrap_err();
-    assert_eq!(error.to_string(), "distance_threshold must be finite and > 0, got -1");
-    let error =
-        filter_point_cloud_using_plane_defined_by_point_normal_proximity(&cloud, [f64::NAN, 0.0, 0.0], [0.0, 0.0, 1.0], 1.0)
-            .unwrap_err();
-    assert!(error.to_string().starts_with("plane_point must be finite"), "{error}");
+    assert_eq!(
+        error.to_string(),
+        "distance_threshold must be finite and > 0, got -1"
+    );
+    let error = filter_point_cloud_using_plane_defined_by_point_normal_proximity(
+        &cloud,
+        [f64::NAN, 0.0, 0.0],
+        [0.0, 0.0, 1.0],
+        1.0,
+    )
+    .unwrap_err();
+    assert!(
+        error.to_string().starts_with("plane_point must be finite"),
+        "{error}"
+    );
     let error = filter_point_cloud_using_plane_splitting(&cloud, [0.0, 0.0, 0.0, 0.0], true).unwrap_err();
-    assert!(matches!(error, Error::InvalidParameter { name: "plane_coefficients", .. }));
+    assert!(matches!(
+        error,
+        Error::InvalidParameter {
+            name: "plane_coefficients",
+            ..
+        }
+    ));
 }
 
 #[test]
@@ -179,8 +229,16 @@ fn non_finite_positions_are_rejected_by_every_filter() {
 #[test]
 fn empty_cloud_filters_to_empty_cloud() {
     let empty = PointCloud::default();
-    assert!(filter_point_cloud_using_plane_proximity(&empty, [0.0, 0.0, 1.0, 0.0], 1.0).unwrap().is_empty());
-    assert!(filter_point_cloud_using_plane_splitting(&empty, [0.0, 0.0, 1.0, 0.0], false).unwrap().is_empty());
+    assert!(
+        filter_point_cloud_using_plane_proximity(&empty, [0.0, 0.0, 1.0, 0.0], 1.0)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(
+        filter_point_cloud_using_plane_splitting(&empty, [0.0, 0.0, 1.0, 0.0], false)
+            .unwrap()
+            .is_empty()
+    );
 }
 
 #[test]
@@ -189,12 +247,18 @@ fn ten_million_points_far_from_the_origin_filter_like_brute_force() {
     let positions: Vec<Point3<f32>> = (0..n)
         .map(|i| {
             let i = i as f32;
-            Point3::new(1.0e5 + (i * 0.618).fract() * 100.0, 2.0e5 + (i * 0.377).fract() * 100.0, 1.0e5 + (i * 0.141).fract() * 4.0)
+            Point3::new(
+                1.0e5 + (i * 0.618).fract() * 100.0,
+                2.0e5 + (i * 0.377).fract() * 100.0,
+                1.0e5 + (i * 0.141).fract() * 4.0,
+            )
         })
         .collect();
     let cloud = PointCloud::new(positions);
     let coefficients = [0.01, -0.005, 1.0, -100_002.0];
-    let kept = cloud.plane_distance_indices(&Plane::from_coefficients(coefficients).unwrap(), 1.0).unwrap();
+    let kept = cloud
+        .plane_distance_indices(&Plane::from_coefficients(coefficients).unwrap(), 1.0)
+        .unwrap();
     let reference = reference_plane(coefficients);
     let expected: Vec<usize> = cloud
         .positions()
@@ -209,6 +273,9 @@ fn ten_million_points_far_from_the_origin_filter_like_brute_force() {
     for &index in ours.symmetric_difference(&theirs) {
         let p = &cloud.positions()[index];
         let distance = reference_distance(&reference, p).abs();
-        assert!(near_boundary(distance, 1.0, p, reference.1), "point {index} at {distance} differs");
+        assert!(
+            near_boundary(distance, 1.0, p, reference.1),
+            "point {index} at {distance} differs"
+        );
     }
 }

@@ -50,8 +50,11 @@ fn same(a: f32, b: f32) -> bool {
 }
 
 fn check_corpus(folder: &str) {
-    let Some(root) = common::shared_data(folder) else { return };
-    let expected: Value = serde_json::from_slice(&std::fs::read(root.join("expected.json")).unwrap()).unwrap();
+    let Some(root) = common::shared_data(folder) else {
+        return;
+    };
+    let expected: Value =
+        serde_json::from_slice(&std::fs::read(root.join("expected.json")).unwrap()).unwrap();
     let disagreements: BTreeMap<_, _> = DISAGREEMENTS.iter().copied().collect();
     let mut failures = Vec::new();
     let mut checked = 0;
@@ -71,11 +74,15 @@ fn check_corpus(folder: &str) {
                     continue;
                 }
                 let positions = cloud.positions();
-                let xyz = |key: &str| -> Vec<f32> { facts[key].as_array().unwrap().iter().map(as_f32).collect() };
+                let xyz =
+                    |key: &str| -> Vec<f32> { facts[key].as_array().unwrap().iter().map(as_f32).collect() };
                 let mut min = [f32::INFINITY; 3];
                 let mut max = [f32::NEG_INFINITY; 3];
                 let finite_only = facts.get("bbox_finite_min").is_some();
-                for p in positions.iter().filter(|p| !finite_only || p.iter().all(|v| v.is_finite())) {
+                for p in positions
+                    .iter()
+                    .filter(|p| !finite_only || p.iter().all(|v| v.is_finite()))
+                {
                     for axis in 0..3 {
                         min[axis] = min[axis].min(p[axis]);
                         max[axis] = max[axis].max(p[axis]);
@@ -86,8 +93,22 @@ fn check_corpus(folder: &str) {
                 let checks = [
                     ("first_xyz", [first.x, first.y, first.z]),
                     ("last_xyz", [last.x, last.y, last.z]),
-                    (if finite_only { "bbox_finite_min" } else { "bbox_min" }, min),
-                    (if finite_only { "bbox_finite_max" } else { "bbox_max" }, max),
+                    (
+                        if finite_only {
+                            "bbox_finite_min"
+                        } else {
+                            "bbox_min"
+                        },
+                        min,
+                    ),
+                    (
+                        if finite_only {
+                            "bbox_finite_max"
+                        } else {
+                            "bbox_max"
+                        },
+                        max,
+                    ),
                 ];
                 for (key, ours) in checks {
                     let theirs = xyz(key);
@@ -101,17 +122,26 @@ fn check_corpus(folder: &str) {
                 eprintln!("{name}: plyfile reads it, vitreous rejects it on purpose: {error}")
             }
             (false, Ok(cloud)) if agreed => {
-                eprintln!("{name}: plyfile rejects it, vitreous reads {} points: the file is valid", cloud.len())
+                eprintln!(
+                    "{name}: plyfile rejects it, vitreous reads {} points: the file is valid",
+                    cloud.len()
+                )
             }
             (true, Err(error)) => failures.push(format!("{name}: plyfile reads it, vitreous: {error}")),
             (false, Ok(cloud)) => failures.push(format!(
                 "{name}: plyfile rejects it ({}), vitreous reads {} points",
-                facts["error"], cloud.len()
+                facts["error"],
+                cloud.len()
             )),
         }
     }
     assert!(checked > 10, "only {checked} files in {folder}");
-    assert!(failures.is_empty(), "{} mismatches:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} mismatches:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }
 
 #[test]
@@ -126,15 +156,20 @@ fn real_scans_match_plyfile() {
 
 #[test]
 fn crlf_after_end_header_reads_the_same_cube_as_lf() {
-    let Some(root) = common::shared_data("ply-corpus/assimp") else { return };
-    let crlf = load_point_cloud_with_options(root.join("cube_binary_header_with_RN_newline.ply"), &RAW).unwrap();
+    let Some(root) = common::shared_data("ply-corpus/assimp") else {
+        return;
+    };
+    let crlf =
+        load_point_cloud_with_options(root.join("cube_binary_header_with_RN_newline.ply"), &RAW).unwrap();
     let lf = load_point_cloud_with_options(root.join("cube_binary.ply"), &RAW).unwrap();
     assert_eq!(crlf, lf);
 }
 
 #[test]
 fn ply_with_trailing_spaces_reads_its_three_points() {
-    let Some(path) = common::shared_data("ply-corpus/pdal/simple_text.ply") else { return };
+    let Some(path) = common::shared_data("ply-corpus/pdal/simple_text.ply") else {
+        return;
+    };
     let cloud = load_point_cloud_with_options(path, &RAW).unwrap();
     let xs: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
     assert_eq!(xs, vec![[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]);

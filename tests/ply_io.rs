@@ -13,12 +13,18 @@ const RAW: LoadOptions = LoadOptions {
     remove_infinite_points: false,
     remove_duplicated_points: false,
 };
-const FORMATS: [PlyFormat; 3] = [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian];
+const FORMATS: [PlyFormat; 3] = [
+    PlyFormat::Ascii,
+    PlyFormat::BinaryLittleEndian,
+    PlyFormat::BinaryBigEndian,
+];
 
 /// Any f32 bit pattern but NaN (whose payload need not survive text).
 fn any_float() -> impl Strategy<Value = f32> {
     prop_oneof![
-        any::<u32>().prop_map(f32::from_bits).prop_filter("not NaN", |v| !v.is_nan()),
+        any::<u32>()
+            .prop_map(f32::from_bits)
+            .prop_filter("not NaN", |v| !v.is_nan()),
         Just(f32::MIN_POSITIVE / 3.0),
         Just(-f32::MAX),
         Just(f32::INFINITY),
@@ -28,14 +34,24 @@ fn any_float() -> impl Strategy<Value = f32> {
 
 fn any_cloud() -> impl Strategy<Value = PointCloud> {
     let point = || (any_float(), any_float(), any_float());
-    (prop::collection::vec((point(), point(), any::<[u8; 3]>()), 0..40), any::<bool>(), any::<bool>()).prop_map(
-        |(rows, with_normals, with_colors)| {
-            let positions = rows.iter().map(|((x, y, z), _, _)| Point3::new(*x, *y, *z)).collect();
-            let normals = with_normals.then(|| rows.iter().map(|(_, (x, y, z), _)| Vector3::new(*x, *y, *z)).collect());
+    (
+        prop::collection::vec((point(), point(), any::<[u8; 3]>()), 0..40),
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(rows, with_normals, with_colors)| {
+            let positions = rows
+                .iter()
+                .map(|((x, y, z), _, _)| Point3::new(*x, *y, *z))
+                .collect();
+            let normals = with_normals.then(|| {
+                rows.iter()
+                    .map(|(_, (x, y, z), _)| Vector3::new(*x, *y, *z))
+                    .collect()
+            });
             let colors = with_colors.then(|| rows.iter().map(|(_, _, c)| *c).collect());
             PointCloud::from_parts(positions, normals, colors).unwrap()
-        },
-    )
+        })
 }
 
 fn bits(cloud: &PointCloud) -> Vec<u32> {
@@ -66,7 +82,11 @@ fn nan_positions_round_trip_when_kept() {
         io::write_point_cloud(&cloud, &mut bytes, format).unwrap();
         let back = io::parse_point_cloud(&bytes, &RAW).unwrap();
         assert!(back.positions()[0].x.is_nan() && back.positions()[0].z == f32::NEG_INFINITY);
-        assert!(io::parse_point_cloud(&bytes, &LoadOptions::default()).unwrap().is_empty());
+        assert!(
+            io::parse_point_cloud(&bytes, &LoadOptions::default())
+                .unwrap()
+                .is_empty()
+        );
     }
 }
 
@@ -81,26 +101,41 @@ fn save_and_load_through_files() {
     }
     let default_path = dir.path().join("default.ply");
     io::save_point_cloud(&cloud, &default_path).unwrap();
-    assert!(std::fs::read(&default_path).unwrap().starts_with(b"ply\nformat binary_little_endian 1.0\n"));
+    assert!(
+        std::fs::read(&default_path)
+            .unwrap()
+            .starts_with(b"ply\nformat binary_little_endian 1.0\n")
+    );
 }
 
 #[test]
 fn load_options_drop_nan_infinite_and_duplicates_keeping_order() {
-    let text = b"ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n\
+    let text =
+        b"ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n\
                  property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n\
                  3 0 0 1 1 1\nnan 0 0 2 2 2\n1 0 0 3 3 3\n3 0 0 4 4 4\ninf 0 0 5 5 5\n-0 0 0 6 6 6\n";
     let default = io::parse_point_cloud(text, &LoadOptions::default()).unwrap();
     assert_eq!(default.colors().unwrap(), &[[1, 1, 1], [3, 3, 3], [6, 6, 6]]);
-    let keep_duplicates = LoadOptions { remove_duplicated_points: false, ..LoadOptions::default() };
+    let keep_duplicates = LoadOptions {
+        remove_duplicated_points: false,
+        ..LoadOptions::default()
+    };
     assert_eq!(io::parse_point_cloud(text, &keep_duplicates).unwrap().len(), 4);
-    let keep_nan = LoadOptions { remove_nan_points: false, ..LoadOptions::default() };
+    let keep_nan = LoadOptions {
+        remove_nan_points: false,
+        ..LoadOptions::default()
+    };
     assert_eq!(io::parse_point_cloud(text, &keep_nan).unwrap().len(), 4);
     assert_eq!(io::parse_point_cloud(text, &RAW).unwrap().len(), 6);
 }
 
 /// A binary file with one vertex whose x, y, z (and the colour) have the given type.
 fn typed_file(type_name: &str, big_endian: bool, value: &[u8], color: &str, color_bytes: &[u8]) -> Vec<u8> {
-    let order = if big_endian { "binary_big_endian" } else { "binary_little_endian" };
+    let order = if big_endian {
+        "binary_big_endian"
+    } else {
+        "binary_little_endian"
+    };
     let mut bytes = format!(
         "ply\nformat {order} 1.0\nelement vertex 1\nproperty {type_name} x\nproperty {type_name} y\n\
          property {type_name} z\nproperty {color} red\nproperty {color} green\nproperty {color} blue\nend_header\n"
@@ -133,7 +168,11 @@ fn every_scalar_type_under_both_spellings_and_byte_orders() {
             for (big_endian, value) in [(false, &little), (true, &big)] {
                 let bytes = typed_file(name, big_endian, value, "uchar", &[7]);
                 let cloud = io::parse_point_cloud(&bytes, &RAW).unwrap();
-                assert_eq!(cloud.positions()[0], Point3::new(expected, expected, expected), "{name} {big_endian}");
+                assert_eq!(
+                    cloud.positions()[0],
+                    Point3::new(expected, expected, expected),
+                    "{name} {big_endian}"
+                );
                 assert_eq!(cloud.colors().unwrap()[0], [7, 7, 7]);
             }
         }
@@ -153,12 +192,25 @@ fn doubles_are_rounded_once_to_f32() {
 
 #[test]
 fn float_colours_are_scaled_from_unit_range() {
-    let bytes = typed_file("float", false, &0f32.to_le_bytes(), "float", &0.5f32.to_le_bytes());
-    assert_eq!(io::parse_point_cloud(&bytes, &RAW).unwrap().colors().unwrap()[0], [128, 128, 128]);
-    let text = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+    let bytes = typed_file(
+        "float",
+        false,
+        &0f32.to_le_bytes(),
+        "float",
+        &0.5f32.to_le_bytes(),
+    );
+    assert_eq!(
+        io::parse_point_cloud(&bytes, &RAW).unwrap().colors().unwrap()[0],
+        [128, 128, 128]
+    );
+    let text =
+        b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
                  property uchar diffuse_red\nproperty uchar diffuse_green\nproperty uchar diffuse_blue\n\
                  property uchar alpha\nend_header\n1 2 3 10 20 30 255\n";
-    assert_eq!(io::parse_point_cloud(text, &RAW).unwrap().colors().unwrap()[0], [10, 20, 30]);
+    assert_eq!(
+        io::parse_point_cloud(text, &RAW).unwrap().colors().unwrap()[0],
+        [10, 20, 30]
+    );
 }
 
 #[test]
@@ -171,24 +223,34 @@ fn elements_before_and_after_the_vertices_are_skipped_exactly() {
     for ids in [&[1i32, 2, 3][..], &[]] {
         bytes.extend_from_slice(&9f32.to_le_bytes());
         bytes.push(ids.len() as u8);
-        ids.iter().for_each(|id| bytes.extend_from_slice(&id.to_le_bytes()));
+        ids.iter()
+            .for_each(|id| bytes.extend_from_slice(&id.to_le_bytes()));
     }
     for v in [1f32, 2.0, 3.0, 0.0, 0.0, 1.0, 4.0, 5.0, 6.0, 0.0, 1.0, 0.0] {
         bytes.extend_from_slice(&v.to_le_bytes());
     }
     bytes.push(3);
-    [0i32, 1, 1].iter().for_each(|id| bytes.extend_from_slice(&id.to_le_bytes()));
+    [0i32, 1, 1]
+        .iter()
+        .for_each(|id| bytes.extend_from_slice(&id.to_le_bytes()));
     let cloud = io::parse_point_cloud(&bytes, &RAW).unwrap();
-    assert_eq!(cloud.positions(), &[Point3::new(1.0, 2.0, 3.0), Point3::new(4.0, 5.0, 6.0)]);
+    assert_eq!(
+        cloud.positions(),
+        &[Point3::new(1.0, 2.0, 3.0), Point3::new(4.0, 5.0, 6.0)]
+    );
     assert_eq!(cloud.normals().unwrap()[1], Vector3::new(0.0, 1.0, 0.0));
     let truncated = &bytes[..bytes.len() - 1];
     let error = io::parse_point_cloud(truncated, &RAW).unwrap_err().to_string();
-    assert!(error.contains("element 'face' row 0: property 'vertex_indices'"), "{error}");
+    assert!(
+        error.contains("element 'face' row 0: property 'vertex_indices'"),
+        "{error}"
+    );
 }
 
 #[test]
 fn cr_only_ascii_file_reads() {
-    let text = b"ply\rformat ascii 1.0\relement vertex 2\rproperty float x\rproperty float y\rproperty float z\r\
+    let text =
+        b"ply\rformat ascii 1.0\relement vertex 2\rproperty float x\rproperty float y\rproperty float z\r\
                  end_header\r1 2 3\r4 5 6\r";
     let cloud = io::parse_point_cloud(text, &RAW).unwrap();
     assert_eq!(cloud.positions()[1], Point3::new(4.0, 5.0, 6.0));

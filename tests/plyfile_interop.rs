@@ -13,7 +13,10 @@ fn plyfile_available() -> bool {
         .args(["-c", "import plyfile, numpy"])
         .status()
         .is_ok_and(|status| status.success());
-    assert!(found || std::env::var_os("CI").is_none(), "CI must have python3 with plyfile and numpy");
+    assert!(
+        found || std::env::var_os("CI").is_none(),
+        "CI must have python3 with plyfile and numpy"
+    );
     if !found {
         eprintln!("skipping: python3 with plyfile and numpy is not available (pip install plyfile numpy)");
     }
@@ -21,7 +24,12 @@ fn plyfile_available() -> bool {
 }
 
 fn column(columns: &Value, name: &str) -> Vec<u64> {
-    columns[name].as_array().unwrap_or_else(|| panic!("no column {name}")).iter().map(|v| v.as_u64().unwrap()).collect()
+    columns[name]
+        .as_array()
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .iter()
+        .map(|v| v.as_u64().unwrap())
+        .collect()
 }
 
 #[test]
@@ -36,7 +44,11 @@ fn plyfile_reads_what_vitreous_writes_bit_for_bit() {
     positions[1].y = -3.0e38;
     positions[2].z = 1.0e-38;
     cloud = PointCloud::from_parts(positions, normals, colors).unwrap();
-    let formats = [PlyFormat::Ascii, PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian];
+    let formats = [
+        PlyFormat::Ascii,
+        PlyFormat::BinaryLittleEndian,
+        PlyFormat::BinaryBigEndian,
+    ];
     let paths: Vec<String> = formats
         .iter()
         .enumerate()
@@ -48,12 +60,20 @@ fn plyfile_reads_what_vitreous_writes_bit_for_bit() {
         .collect();
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/plyfile_dump.py");
     let output = Command::new("python3").arg(script).args(&paths).output().unwrap();
-    assert!(output.status.success(), "plyfile failed: {}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "plyfile failed: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     let dumped: Value = serde_json::from_slice(&output.stdout).unwrap();
     for path in &paths {
         let columns = &dumped[path];
         let floats = |name: &str, values: Vec<f32>| {
-            assert_eq!(column(columns, name), values.iter().map(|v| u64::from(v.to_bits())).collect::<Vec<_>>(), "{path} {name}");
+            assert_eq!(
+                column(columns, name),
+                values.iter().map(|v| u64::from(v.to_bits())).collect::<Vec<_>>(),
+                "{path} {name}"
+            );
         };
         for (axis, name) in ["x", "y", "z"].into_iter().enumerate() {
             floats(name, cloud.positions().iter().map(|p| p[axis]).collect());
@@ -62,7 +82,12 @@ fn plyfile_reads_what_vitreous_writes_bit_for_bit() {
             floats(name, cloud.normals().unwrap().iter().map(|n| n[axis]).collect());
         }
         for (channel, name) in ["red", "green", "blue"].into_iter().enumerate() {
-            let expected: Vec<u64> = cloud.colors().unwrap().iter().map(|c| u64::from(c[channel])).collect();
+            let expected: Vec<u64> = cloud
+                .colors()
+                .unwrap()
+                .iter()
+                .map(|c| u64::from(c[channel]))
+                .collect();
             assert_eq!(column(columns, name), expected, "{path} {name}");
         }
     }

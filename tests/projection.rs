@@ -14,7 +14,10 @@ use vitreous::{
 /// How far an f32 point may sit off the plane after rounding: half an ulp of
 /// each coordinate, summed.
 fn rounding_slack(p: &Point3<f32>) -> f64 {
-    p.iter().map(|v| f64::from(v.abs().max(f32::MIN_POSITIVE)) * f64::from(f32::EPSILON)).sum::<f64>() + 1e-30
+    p.iter()
+        .map(|v| f64::from(v.abs().max(f32::MIN_POSITIVE)) * f64::from(f32::EPSILON))
+        .sum::<f64>()
+        + 1e-30
 }
 
 proptest! {
@@ -95,37 +98,61 @@ fn seeded_noise_is_reproducible_and_gaussian() {
     let a = cloud.project_onto_plane(&plane, noise).unwrap();
     let b = cloud.project_onto_plane(&plane, noise).unwrap();
     assert_eq!(a, b);
-    let other = cloud.project_onto_plane(&plane, Some(WhiteNoise::new(sigma, 100).unwrap())).unwrap();
+    let other = cloud
+        .project_onto_plane(&plane, Some(WhiteNoise::new(sigma, 100).unwrap()))
+        .unwrap();
     assert_ne!(a, other);
-    let samples: Vec<f64> = a.positions().iter().flat_map(|p| p.iter().map(|v| f64::from(*v))).collect();
+    let samples: Vec<f64> = a
+        .positions()
+        .iter()
+        .flat_map(|p| p.iter().map(|v| f64::from(*v)))
+        .collect();
     let count = samples.len() as f64;
     let mean = samples.iter().sum::<f64>() / count;
     let std = (samples.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (count - 1.0)).sqrt();
     // Five standard errors: the mean's is sigma / sqrt(n), the std's sigma / sqrt(2n).
     assert!(mean.abs() < 5.0 * sigma / count.sqrt(), "mean {mean}");
-    assert!((std - sigma).abs() < 5.0 * sigma / (2.0 * count).sqrt(), "std {std}");
+    assert!(
+        (std - sigma).abs() < 5.0 * sigma / (2.0 * count).sqrt(),
+        "std {std}"
+    );
     let within_one = samples.iter().filter(|v| v.abs() <= sigma).count() as f64 / count;
-    assert!((within_one - 0.6827).abs() < 0.005, "fraction within one sigma {within_one}");
+    assert!(
+        (within_one - 0.6827).abs() < 0.005,
+        "fraction within one sigma {within_one}"
+    );
 }
 
 #[test]
 fn noise_stream_is_pinned() {
     let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 0.0); 2]);
     let plane = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap();
-    let noisy = cloud.project_onto_plane(&plane, Some(WhiteNoise::new(1.0, 42).unwrap())).unwrap();
-    let bits: Vec<u32> = noisy.positions().iter().flat_map(|p| p.iter().map(|v| v.to_bits())).collect();
+    let noisy = cloud
+        .project_onto_plane(&plane, Some(WhiteNoise::new(1.0, 42).unwrap()))
+        .unwrap();
+    let bits: Vec<u32> = noisy
+        .positions()
+        .iter()
+        .flat_map(|p| p.iter().map(|v| v.to_bits()))
+        .collect();
     assert_eq!(bits, GOLDEN_NOISE_BITS, "values {:?}", noisy.positions());
 }
 
 /// The first six N(0, 1) draws of seed 42, as f32 bits. A change here means
 /// every seeded result users stored has changed: do not update lightly.
-const GOLDEN_NOISE_BITS: [u32; 6] = [1056225781, 1068155603, 3193433456, 1056170942, 3204651103, 3211729206];
+const GOLDEN_NOISE_BITS: [u32; 6] = [
+    1056225781, 1068155603, 3193433456, 1056170942, 3204651103, 3211729206,
+];
 
 #[test]
 fn sdk_noise_draws_a_fresh_seed_each_call() {
     let cloud = PointCloud::new(vec![Point3::new(1.0, 2.0, 3.0); 8]);
-    let a = project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0, 0.0, 1.0], true, 0.1).unwrap();
-    let b = project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0, 0.0, 1.0], true, 0.1).unwrap();
+    let a =
+        project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0, 0.0, 1.0], true, 0.1)
+            .unwrap();
+    let b =
+        project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0, 0.0, 1.0], true, 0.1)
+            .unwrap();
     assert_ne!(a, b);
 }
 
@@ -134,10 +161,14 @@ fn sdk_parameters_are_checked_even_without_noise() {
     let cloud = PointCloud::new(vec![Point3::origin()]);
     for sigma in [-1.0, f64::NAN, f64::INFINITY] {
         let error = project_point_cloud_to_plane(&cloud, [0.0, 0.0, 1.0, 0.0], false, sigma).unwrap_err();
-        assert!(error.to_string().starts_with("white_noise_standard_deviation must be finite and >= 0"));
+        assert!(
+            error
+                .to_string()
+                .starts_with("white_noise_standard_deviation must be finite and >= 0")
+        );
     }
-    let error =
-        project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0; 3], false, 0.0).unwrap_err();
+    let error = project_point_cloud_to_plane_defined_by_point_normal(&cloud, [0.0; 3], [0.0; 3], false, 0.0)
+        .unwrap_err();
     assert!(error.to_string().starts_with("plane_normal"), "{error}");
     let error = project_point_cloud_to_plane(&cloud, [0.0, 0.0, 0.0, 1.0], false, 0.0).unwrap_err();
     assert!(error.to_string().starts_with("plane_coefficients"), "{error}");
@@ -151,13 +182,17 @@ fn non_finite_positions_are_named_by_index() {
     let cloud = PointCloud::new(positions);
     let plane = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap();
     let error = cloud.project_onto_plane(&plane, None).unwrap_err();
-    assert!(matches!(error, Error::NonFinitePoint { index: 20_001, .. }), "{error}");
+    assert!(
+        matches!(error, Error::NonFinitePoint { index: 20_001, .. }),
+        "{error}"
+    );
     assert!(error.to_string().contains("index 20001"));
 }
 
 #[test]
 fn empty_cloud_projects_to_empty_cloud() {
-    let projected = project_point_cloud_to_plane(&PointCloud::default(), [0.0, 0.0, 1.0, 0.0], true, 1.0).unwrap();
+    let projected =
+        project_point_cloud_to_plane(&PointCloud::default(), [0.0, 0.0, 1.0, 0.0], true, 1.0).unwrap();
     assert!(projected.is_empty());
 }
 
@@ -167,7 +202,11 @@ fn ten_million_points_far_from_the_origin_match_the_f64_reference() {
     let positions: Vec<Point3<f32>> = (0..n)
         .map(|i| {
             let i = i as f32;
-            Point3::new(1.0e5 + (i * 0.618).fract() * 500.0, -2.0e5 + (i * 0.377).fract() * 500.0, 3.0e5 + (i * 0.141).fract())
+            Point3::new(
+                1.0e5 + (i * 0.618).fract() * 500.0,
+                -2.0e5 + (i * 0.377).fract() * 500.0,
+                3.0e5 + (i * 0.141).fract(),
+            )
         })
         .collect();
     let cloud = PointCloud::new(positions);
@@ -178,11 +217,18 @@ fn ten_million_points_far_from_the_origin_match_the_f64_reference() {
     let mut worst = 0.0f64;
     for (input, output) in cloud.positions().iter().zip(projected.positions()) {
         let t = reference_distance(&reference, input);
-        let expected = [f64::from(input.x) - a * t, f64::from(input.y) - b * t, f64::from(input.z) - c * t];
+        let expected = [
+            f64::from(input.x) - a * t,
+            f64::from(input.y) - b * t,
+            f64::from(input.z) - c * t,
+        ];
         for axis in 0..3 {
             let ulp = f64::from(f32::EPSILON) * expected[axis].abs();
             worst = worst.max((f64::from(output[axis]) - expected[axis]).abs() / ulp);
         }
     }
-    assert!(worst <= 0.5 + 1e-6, "worst error {worst} f32 ulps (want correct rounding)");
+    assert!(
+        worst <= 0.5 + 1e-6,
+        "worst error {worst} f32 ulps (want correct rounding)"
+    );
 }

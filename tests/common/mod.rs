@@ -8,7 +8,9 @@ use std::path::PathBuf;
 /// data is not beside the repository. Under CI (`CI` set) its absence fails
 /// the test instead.
 pub fn shared_data(relative: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data").join(relative);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/data")
+        .join(relative);
     if path.exists() {
         return Some(path);
     }
@@ -32,21 +34,33 @@ pub fn coordinate(scale: f32) -> impl Strategy<Value = f32> {
 
 /// Clouds of up to `max_len` finite points with random attribute sets.
 pub fn cloud(max_len: usize, scale: f32) -> impl Strategy<Value = PointCloud> {
-    let point = (coordinate(scale), coordinate(scale), coordinate(scale)).prop_map(|(x, y, z)| Point3::new(x, y, z));
-    (prop::collection::vec(point, 0..max_len), any::<bool>(), any::<bool>()).prop_map(
-        |(positions, with_normals, with_colors)| {
+    let point =
+        (coordinate(scale), coordinate(scale), coordinate(scale)).prop_map(|(x, y, z)| Point3::new(x, y, z));
+    (
+        prop::collection::vec(point, 0..max_len),
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(positions, with_normals, with_colors)| {
             let n = positions.len();
             let normals = with_normals.then(|| (0..n).map(|i| Vector3::new(i as f32, 1.0, -1.0)).collect());
             let colors = with_colors.then(|| (0..n).map(|i| [i as u8, (i / 256) as u8, 7]).collect());
             PointCloud::from_parts(positions, normals, colors).unwrap()
-        },
-    )
+        })
 }
 
 /// Plane coefficients `[a, b, c, d]` with a normal far from zero, unnormalised.
 pub fn plane_coefficients(offset_scale: f64) -> impl Strategy<Value = [f64; 4]> {
-    (-1.0f64..1.0, -1.0f64..1.0, -1.0f64..1.0, -offset_scale..offset_scale, 0.01f64..100.0)
-        .prop_filter("normal far from zero", |(a, b, c, _, _)| a * a + b * b + c * c > 0.01)
+    (
+        -1.0f64..1.0,
+        -1.0f64..1.0,
+        -1.0f64..1.0,
+        -offset_scale..offset_scale,
+        0.01f64..100.0,
+    )
+        .prop_filter("normal far from zero", |(a, b, c, _, _)| {
+            a * a + b * b + c * c > 0.01
+        })
         .prop_map(|(a, b, c, d, k)| [a * k, b * k, c * k, d * k])
 }
 
@@ -65,12 +79,20 @@ pub fn reference_distance(plane: &([f64; 3], f64), p: &Point3<f32>) -> f64 {
 
 /// Runs `f` inside a rayon pool of `threads` threads.
 pub fn with_threads<R: Send>(threads: usize, f: impl FnOnce() -> R + Send) -> R {
-    rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(f)
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
 }
 
 /// Every byte of a cloud, for comparing results bit for bit.
 pub fn cloud_bytes(cloud: &PointCloud) -> Vec<u32> {
-    let mut bits: Vec<u32> = cloud.positions().iter().flat_map(|p| p.iter().map(|v| v.to_bits())).collect();
+    let mut bits: Vec<u32> = cloud
+        .positions()
+        .iter()
+        .flat_map(|p| p.iter().map(|v| v.to_bits()))
+        .collect();
     if let Some(normals) = cloud.normals() {
         bits.extend(normals.iter().flat_map(|n| n.iter().map(|v| v.to_bits())));
     }

@@ -1,0 +1,226 @@
+//! The SDK documentation's examples, in Rust:
+//!
+//! ```sh
+//! cargo run --release --example vitreous_examples -- --example <skill_name> \
+//!     [--input <file.ply>] [--output <file.ply>]
+//! ```
+//!
+//! Each entry loads a sample scene (or `--input`), runs one skill with the
+//! docs' parameters, and logs point counts and times; `--output` saves the
+//! resulting cloud. An unknown name lists the entries and suggests the closest.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use vitreous::{PointCloud, Result, synthetic::TABLE_PLANE};
+
+/// What an entry produced.
+struct Outcome {
+    cloud: Option<PointCloud>,
+    message: String,
+}
+
+/// One runnable entry: its name, the sample file it loads, and the skill call.
+struct Entry {
+    name: &'static str,
+    sample: &'static str,
+    run: fn(&PointCloud) -> Result<Outcome>,
+}
+
+const CANS: &str = "can_vertical_3_downsampled.ply";
+const ENGINE: &str = "engine_parts_0.ply";
+
+fn cloud_outcome(cloud: PointCloud, what: &str) -> Outcome {
+    Outcome {
+        message: format!("{what} {} points", cloud.len()),
+        cloud: Some(cloud),
+    }
+}
+
+/// A point on the docs' table plane: its foot from the sensor at the origin.
+fn table_point() -> [f64; 3] {
+    let [a, b, c, d] = TABLE_PLANE;
+    [-d * a, -d * b, -d * c]
+}
+
+const ENTRIES: &[Entry] = &[
+    Entry {
+        name: "project_point_cloud_to_plane_defined_by_point_normal",
+        sample: ENGINE,
+        run: |cloud| {
+            let projected = vitreous::project_point_cloud_to_plane_defined_by_point_normal(
+                cloud,
+                [0.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0],
+                false,
+                0.0,
+            )?;
+            Ok(cloud_outcome(projected, "Projected"))
+        },
+    },
+    Entry {
+        name: "project_point_cloud_to_plane",
+        sample: ENGINE,
+        run: |cloud| {
+            let projected = vitreous::project_point_cloud_to_plane(cloud, [0.0, 0.0, 1.0, 0.0], false, 0.0)?;
+            Ok(cloud_outcome(projected, "Projected"))
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_plane_proximity",
+        sample: CANS,
+        run: |cloud| {
+            let filtered = vitreous::filter_point_cloud_using_plane_proximity(cloud, TABLE_PLANE, 50.0)?;
+            Ok(cloud_outcome(filtered, "Kept"))
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_plane_defined_by_point_normal_proximity",
+        sample: CANS,
+        run: |cloud| {
+            let [a, b, c, _] = TABLE_PLANE;
+            let filtered = vitreous::filter_point_cloud_using_plane_defined_by_point_normal_proximity(
+                cloud,
+                table_point(),
+                [a, b, c],
+                4.0,
+            )?;
+            Ok(cloud_outcome(filtered, "Kept"))
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_plane_splitting",
+        sample: CANS,
+        run: |cloud| {
+            let above = vitreous::filter_point_cloud_using_plane_splitting(cloud, TABLE_PLANE, true)?;
+            Ok(cloud_outcome(above, "Kept (positive side)"))
+        },
+    },
+    Entry {
+        name: "calculate_plane_normal",
+        sample: CANS,
+        run: |_| {
+            let normal = vitreous::calculate_plane_normal(TABLE_PLANE)?;
+            Ok(Outcome {
+                cloud: None,
+                message: format!("Plane normal [{:.6}, {:.6}, {:.6}]", normal.x, normal.y, normal.z),
+            })
+        },
+    },
+    Entry {
+        name: "calculate_point_cloud_centroid",
+        sample: ENGINE,
+        run: |cloud| {
+            let centroid = vitreous::calculate_point_cloud_centroid(cloud)?;
+            Ok(Outcome {
+                cloud: None,
+                message: format!(
+                    "Centroid [{:.3}, {:.3}, {:.3}]",
+                    centroid.x, centroid.y, centroid.z
+                ),
+            })
+        },
+    },
+];
+
+/// The command line: `--example NAME [--input FILE] [--output FILE]`.
+struct Arguments {
+    example: String,
+    input: Option<PathBuf>,
+    output: Option<PathBuf>,
+}
+
+fn parse_arguments() -> std::result::Result<Arguments, String> {
+    let mut example = None;
+    let mut input = None;
+    let mut output = None;
+    let mut args = std::env::args().skip(1);
+    while let Some(flag) = args.next() {
+        let mut value = || args.next().ok_or(format!("{flag} needs a value"));
+        match flag.as_str() {
+            "--example" => example = Some(value()?),
+            "--input" => input = Some(PathBuf::from(value()?)),
+            "--output" => output = Some(PathBuf::from(value()?)),
+            other => return Err(format!("unknown argument '{other}'")),
+        }
+    }
+    Ok(Arguments {
+        example: example.ok_or("--example <skill_name> is required")?,
+        input,
+        output,
+    })
+}
+
+fn log(level: &str, message: &str) {
+    println!("{level:<7} | {message}");
+}
+
+fn list_entries(unknown: &str) {
+    let closest = ENTRIES
+        .iter()
+        .min_by_key(|entry| strsim::levenshtein(entry.name, unknown))
+        .expect("there are entries");
+    log(
+        "ERROR",
+        &format!("unknown example '{unknown}'; did you mean '{}'?", closest.name),
+    );
+    println!("available examples:");
+    for entry in ENTRIES {
+        println!("  {}", entry.name);
+    }
+}
+
+fn run(entry: &Entry, arguments: &Arguments) -> Result<()> {
+    let input = arguments.input.clone().unwrap_or_else(|| {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("data")
+            .join(entry.sample)
+    });
+    let start = Instant::now();
+    let cloud = vitreous::io::load_point_cloud(&input)?;
+    log(
+        "SUCCESS",
+        &format!(
+            "Loaded point cloud with {} points from {} in {:.2?}",
+            cloud.len(),
+            input.display(),
+            start.elapsed()
+        ),
+    );
+    let start = Instant::now();
+    let outcome = (entry.run)(&cloud)?;
+    log(
+        "SUCCESS",
+        &format!("{}: {} in {:.2?}", entry.name, outcome.message, start.elapsed()),
+    );
+    if let (Some(path), Some(result)) = (&arguments.output, &outcome.cloud) {
+        vitreous::io::save_point_cloud(result, path)?;
+        log(
+            "SUCCESS",
+            &format!("Saved {} points to {}", result.len(), path.display()),
+        );
+    }
+    Ok(())
+}
+
+fn main() -> std::process::ExitCode {
+    let arguments = match parse_arguments() {
+        Ok(arguments) => arguments,
+        Err(message) => {
+            log("ERROR", &message);
+            list_entries("");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    let Some(entry) = ENTRIES.iter().find(|entry| entry.name == arguments.example) else {
+        list_entries(&arguments.example);
+        return std::process::ExitCode::FAILURE;
+    };
+    match run(entry, &arguments) {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            log("ERROR", &error.to_string());
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
