@@ -5,6 +5,9 @@ use nalgebra::{Point3, Vector3};
 use crate::error::{Error, Result};
 use crate::parallel;
 
+/// The parts of a [`PointCloud`]: positions, normals and colours.
+pub type CloudParts = (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[u8; 3]>>);
+
 /// A cloud of float32 positions with optional normals and RGB colours.
 ///
 /// Every attribute present has exactly one entry per position: the
@@ -165,7 +168,7 @@ impl PointCloud {
     /// assert!(positions.is_empty() && normals.is_none() && colors.is_none());
     /// ```
     #[must_use]
-    pub fn into_parts(self) -> (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[u8; 3]>>) {
+    pub fn into_parts(self) -> CloudParts {
         (self.positions, self.normals, self.colors)
     }
 
@@ -251,11 +254,14 @@ pub(crate) fn first_non_finite<R>(
 ) -> Result<Vec<R>> {
     results
         .into_iter()
-        .map(|result| {
-            result.map_err(|index| Error::NonFinitePoint {
-                index,
-                position: positions[index].into(),
-            })
-        })
+        .map(|result| result.map_err(|index| non_finite_error(positions, index)))
         .collect()
+}
+
+/// The error for the non-finite position at `index`.
+pub(crate) fn non_finite_error(positions: &[Point3<f32>], index: usize) -> Error {
+    Error::NonFinitePoint {
+        index,
+        position: positions[index].into(),
+    }
 }

@@ -87,7 +87,7 @@ pub enum Error {
 /// `Result` with the crate's [`Error`].
 ///
 /// ```
-/// fn centre(cloud: &vitreous::PointCloud) -> vitreous::Result<[f64; 3]> {
+/// fn centre(cloud: &vitreous::PointCloud) -> vitreous::Result<nalgebra::Point3<f64>> {
 ///     vitreous::calculate_point_cloud_centroid(cloud)
 /// }
 /// assert!(centre(&vitreous::PointCloud::default()).is_err());

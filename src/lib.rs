@@ -86,7 +86,7 @@ mod selection;
 mod skills;
 pub mod synthetic;
 
-pub use cloud::PointCloud;
+pub use cloud::{CloudParts, PointCloud};
 pub use error::{Error, Result};
 pub use noise::WhiteNoise;
 pub use plane::Plane;

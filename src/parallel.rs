@@ -3,7 +3,9 @@
 //! the thread count, so every kernel gives the same bytes either way.
 
 /// Points per work unit. Also the unit of the seeded noise streams.
-pub(crate) const CHUNK_LEN: usize = 1 << 14;
+pub(crate) const CHUNK_LEN: usize = 1 << 16;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[cfg(feature = "rayon")]
 use rayon::prelude::*;
@@ -84,7 +86,7 @@ where
     }
 }
 
-/// `indices.map(f)` collected into a vector, in order.
+/// `items.map(f)` collected into a vector, in order, written in place.
 pub(crate) fn map_collect<T, R, F>(items: &[T], f: F) -> Vec<R>
 where
     T: Sync,
@@ -93,7 +95,9 @@ where
 {
     #[cfg(feature = "rayon")]
     {
-        items.par_iter().map(f).collect()
+        let mut out = Vec::new();
+        items.par_iter().with_min_len(CHUNK_LEN / 4).map(f).collect_into_vec(&mut out);
+        out
     }
     #[cfg(not(feature = "rayon"))]
     {
@@ -101,13 +105,49 @@ where
     }
 }
 
-/// Splits `out` into consecutive parts of the given lengths.
-pub(crate) fn split_by_lengths<'a, T>(mut out: &'a mut [T], lengths: &[usize]) -> Vec<&'a mut [T]> {
-    let mut parts = Vec::with_capacity(lengths.len());
-    for &length in lengths {
-        let (head, tail) = out.split_at_mut(length);
-        parts.push(head);
-        out = tail;
+/// `items.map(f)` collected in order, unless `valid` fails for some item:
+/// then `Err` holds the lowest such index. One pass; the answer does not
+/// depend on which thread saw what first.
+pub(crate) fn map_collect_checked<T, R, V, F>(items: &[T], valid: V, f: F) -> Result<Vec<R>, usize>
+where
+    T: Sync,
+    R: Send,
+    V: Fn(&T) -> bool + Sync + Send,
+    F: Fn(&T) -> R + Sync + Send,
+{
+    let first_invalid = AtomicUsize::new(usize::MAX);
+    let out = map_collect_enumerated(items, |index, item| {
+        if !valid(item) {
+            first_invalid.fetch_min(index, Ordering::Relaxed);
+        }
+        f(item)
+    });
+    match first_invalid.into_inner() {
+        usize::MAX => Ok(out),
+        index => Err(index),
     }
-    parts
+}
+
+/// `items.enumerate().map(f)` collected into a vector, in order.
+fn map_collect_enumerated<T, R, F>(items: &[T], f: F) -> Vec<R>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(usize, &T) -> R + Sync + Send,
+{
+    #[cfg(feature = "rayon")]
+    {
+        let mut out = Vec::new();
+        items
+            .par_iter()
+            .enumerate()
+            .with_min_len(CHUNK_LEN / 4)
+            .map(|(index, item)| f(index, item))
+            .collect_into_vec(&mut out);
+        out
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        items.iter().enumerate().map(|(index, item)| f(index, item)).collect()
+    }
 }

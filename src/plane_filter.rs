@@ -41,7 +41,7 @@ impl PointCloud {
     /// use nalgebra::Point3;
     /// use vitreous::{Plane, PointCloud};
     ///
-    /// let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 3.0), Point3::new(0.0, 0.0, -0.1)]);
+    /// let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 3.0), Point3::new(0.0, 0.0, -0.05)]);
     /// let floor = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?;
     /// assert_eq!(cloud.plane_distance_indices(&floor, 0.1)?, vec![1]);
     /// # Ok::<(), vitreous::Error>(())

@@ -2,7 +2,7 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::cloud::{PointCloud, first_non_finite, is_finite};
+use crate::cloud::{PointCloud, first_non_finite, is_finite, non_finite_error};
 use crate::error::Result;
 use crate::noise::WhiteNoise;
 use crate::parallel;
@@ -32,7 +32,16 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn project_onto_plane(&self, plane: &Plane, noise: Option<WhiteNoise>) -> Result<PointCloud> {
-        self.clone().into_projected_onto_plane(plane, noise)
+        if noise.is_some() {
+            return self.clone().into_projected_onto_plane(plane, noise);
+        }
+        let projected = parallel::map_collect_checked(self.positions(), is_finite, |point| {
+            let [x, y, z] = plane.project_f32(point);
+            Point3::new(x as f32, y as f32, z as f32)
+        })
+        .map_err(|index| non_finite_error(self.positions(), index))?;
+        let normals = self.normals().map(|normals| vec![plane_normal_f32(plane); normals.len()]);
+        PointCloud::from_parts(projected, normals, self.colors().map(<[_]>::to_vec))
     }
 
     /// [`PointCloud::project_onto_plane`] reusing this cloud's buffers: no
@@ -61,10 +70,14 @@ impl PointCloud {
             project_chunk(plane, noise, chunk_index, chunk)
         });
         first_non_finite(self.positions(), results)?;
-        let normal = plane.normal();
-        self.fill_normals(Vector3::new(normal.x as f32, normal.y as f32, normal.z as f32));
+        self.fill_normals(plane_normal_f32(plane));
         Ok(self)
     }
+}
+
+/// The plane's unit normal, rounded to f32.
+fn plane_normal_f32(plane: &Plane) -> Vector3<f32> {
+    plane.normal().cast::<f32>()
 }
 
 /// Projects one work unit in place; `Err` holds the index of its first

@@ -1,24 +1,26 @@
-//! Order-keeping selection of the points that pass a test, in two parallel
-//! passes: count per work unit, then write each unit's survivors straight into
-//! its slot of the exact-size output.
+//! Order-keeping selection of the points that pass a test: each work unit
+//! compacts its survivors without branching into a chunk-local buffer, and
+//! the buffers are joined in chunk order.
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 
 use crate::cloud::{PointCloud, first_non_finite, is_finite};
 use crate::error::Result;
-use crate::parallel;
+use crate::parallel::{self, CHUNK_LEN};
+
+/// Survivors are staged in blocks of this many values on the stack.
+const BLOCK_LEN: usize = 512;
 
 /// The sorted indices of the points for which `keep` holds.
 ///
 /// # Errors
 /// [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) for the first NaN or
-/// infinite position, found in the counting pass.
+/// infinite position, found in the same pass.
 pub(crate) fn kept_indices<F>(positions: &[Point3<f32>], keep: F) -> Result<Vec<usize>>
 where
     F: Fn(&Point3<f32>) -> bool + Sync + Send,
 {
-    let counts = count_kept(positions, &keep)?;
-    Ok(write_kept(positions, &counts, &keep, 0, |index| index))
+    compact(positions, &keep, 0, |index| index)
 }
 
 /// The points for which `keep` holds, in input order, with all attributes.
@@ -30,58 +32,52 @@ where
     F: Fn(&Point3<f32>) -> bool + Sync + Send,
 {
     let positions = cloud.positions();
-    let counts = count_kept(positions, &keep)?;
-    let kept_positions = write_kept(positions, &counts, &keep, Point3::origin(), |index| {
-        positions[index]
-    });
-    let normals = cloud.normals().map(|normals| {
-        write_kept(positions, &counts, &keep, Vector3::zeros(), |index| {
-            normals[index]
-        })
-    });
+    let kept_positions = compact(positions, &keep, Point3::origin(), |index| positions[index])?;
+    let normals = cloud
+        .normals()
+        .map(|normals| compact(positions, &keep, nalgebra::Vector3::zeros(), |index| normals[index]))
+        .transpose()?;
     let colors = cloud
         .colors()
-        .map(|colors| write_kept(positions, &counts, &keep, [0; 3], |index| colors[index]));
+        .map(|colors| compact(positions, &keep, [0; 3], |index| colors[index]))
+        .transpose()?;
     PointCloud::from_parts(kept_positions, normals, colors)
 }
 
-/// Pass 1: the number of kept points in each work unit.
-fn count_kept<F>(positions: &[Point3<f32>], keep: &F) -> Result<Vec<usize>>
-where
-    F: Fn(&Point3<f32>) -> bool + Sync + Send,
-{
-    let results = parallel::map_chunks(positions, |chunk_index, chunk| {
-        let start = chunk_index * parallel::CHUNK_LEN;
-        let mut count = 0usize;
-        for (offset, point) in chunk.iter().enumerate() {
-            if !is_finite(point) {
-                return Err(start + offset);
-            }
-            count += usize::from(keep(point));
-        }
-        Ok(count)
-    });
-    first_non_finite(positions, results)
-}
-
-/// Pass 2: `value(index)` of every kept point, written into its final slot.
-fn write_kept<T, F, V>(positions: &[Point3<f32>], counts: &[usize], keep: &F, blank: T, value: V) -> Vec<T>
+/// `value(index)` of every point for which `keep` holds, in input order.
+fn compact<T, F, V>(positions: &[Point3<f32>], keep: &F, blank: T, value: V) -> Result<Vec<T>>
 where
     T: Copy + Send + Sync,
     F: Fn(&Point3<f32>) -> bool + Sync + Send,
     V: Fn(usize) -> T + Sync + Send,
 {
-    let mut out = vec![blank; counts.iter().sum()];
-    let parts = parallel::split_by_lengths(&mut out, counts);
-    parallel::map_parts(parts, |chunk_index, part: &mut [T]| {
-        let start = chunk_index * parallel::CHUNK_LEN;
-        let end = (start + parallel::CHUNK_LEN).min(positions.len());
-        let kept = (start..end).filter(|&index| keep(&positions[index]));
-        for (slot, index) in part.iter_mut().zip(kept) {
-            *slot = value(index);
+    let parts = parallel::map_chunks(positions, |chunk_index, chunk| {
+        let start = chunk_index * CHUNK_LEN;
+        let mut kept = Vec::with_capacity(chunk.len());
+        let mut block = [blank; BLOCK_LEN];
+        let mut all_finite = true;
+        for (block_index, points) in chunk.chunks(BLOCK_LEN).enumerate() {
+            let block_start = start + block_index * BLOCK_LEN;
+            let mut filled = 0;
+            for (offset, point) in points.iter().enumerate() {
+                all_finite &= is_finite(point);
+                block[filled] = value(block_start + offset);
+                filled += usize::from(keep(point));
+            }
+            kept.extend_from_slice(&block[..filled]);
+        }
+        if all_finite {
+            Ok(kept)
+        } else {
+            Err(start + chunk.iter().position(|p| !is_finite(p)).expect("a non-finite point was seen"))
         }
     });
-    out
+    let parts = first_non_finite(positions, parts)?;
+    let mut joined = Vec::with_capacity(parts.iter().map(Vec::len).sum());
+    for part in &parts {
+        joined.extend_from_slice(part);
+    }
+    Ok(joined)
 }
 
 #[cfg(test)]
@@ -89,10 +85,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn selection_spans_many_work_units() {
-        let n = parallel::CHUNK_LEN * 3 + 17;
+    fn selection_spans_many_work_units_and_blocks() {
+        let n = CHUNK_LEN * 3 + BLOCK_LEN + 17;
         let positions: Vec<_> = (0..n).map(|i| Point3::new(i as f32, 0.0, 0.0)).collect();
-        let kept = kept_indices(&positions, |p| (p.x as usize) % 3 == 0).unwrap();
+        let kept = kept_indices(&positions, |p| (p.x as usize).is_multiple_of(3)).unwrap();
         assert_eq!(kept, (0..n).filter(|i| i % 3 == 0).collect::<Vec<_>>());
+    }
+
+    #[test]
+    fn first_non_finite_point_is_found_whatever_its_block() {
+        let mut positions = vec![Point3::new(1.0f32, 2.0, 3.0); CHUNK_LEN * 2];
+        positions[CHUNK_LEN + BLOCK_LEN + 3].z = f32::NAN;
+        positions[CHUNK_LEN + BLOCK_LEN + 9].x = f32::INFINITY;
+        let error = kept_indices(&positions, |_| true).unwrap_err();
+        assert!(matches!(error, crate::Error::NonFinitePoint { index, .. } if index == CHUNK_LEN + BLOCK_LEN + 3));
     }
 }

@@ -151,7 +151,7 @@ pub fn read_point_cloud(mut reader: impl Read, options: &LoadOptions) -> Result<
 ///
 /// ```
 /// let err = vitreous::io::parse_point_cloud(b"not a ply", &Default::default()).unwrap_err();
-/// assert_eq!(err.to_string(), "<bytes>: line 1: not a PLY file (the first line must be 'ply')");
+/// assert_eq!(err.to_string(), "<bytes>: header line 1: not a PLY file (the first line must be 'ply')");
 /// ```
 pub fn parse_point_cloud(bytes: &[u8], options: &LoadOptions) -> Result<PointCloud> {
     parse_named(bytes, options, "<bytes>")
