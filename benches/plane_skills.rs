@@ -20,7 +20,8 @@ fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
         })
         .collect();
     if let Ok(path) = std::env::var("VITREOUS_BENCH_PLY") {
-        let cloud = vitreous::io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY");
+        let cloud =
+            vitreous::io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY");
         clouds.push((format!("file-{}", cloud.len()), cloud));
     }
     clouds
@@ -59,19 +60,27 @@ fn projection(c: &mut Criterion) {
     for (label, cloud) in clouds(&[100_000, 1_000_000, 10_000_000]) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.sample_size(if cloud.len() >= 10_000_000 { 10 } else { 50 });
-        group.bench_with_input(BenchmarkId::new("project_onto_plane", &label), &cloud, |b, cloud| {
-            b.iter(|| cloud.project_onto_plane(black_box(&plane), None).unwrap())
-        });
-        group.bench_with_input(BenchmarkId::new("into_projected_onto_plane (reused buffer)", &label), &cloud, |b, cloud| {
-            b.iter_batched(
-                || cloud.clone(),
-                |owned| owned.into_projected_onto_plane(black_box(&plane), None).unwrap(),
-                criterion::BatchSize::LargeInput,
-            )
-        });
-        group.bench_with_input(BenchmarkId::new("reference serial loop", &label), &cloud, |b, cloud| {
-            b.iter(|| reference_projection(black_box(cloud.positions()), coefficients))
-        });
+        group.bench_with_input(
+            BenchmarkId::new("project_onto_plane", &label),
+            &cloud,
+            |b, cloud| b.iter(|| cloud.project_onto_plane(black_box(&plane), None).unwrap()),
+        );
+        group.bench_with_input(
+            BenchmarkId::new("into_projected_onto_plane (reused buffer)", &label),
+            &cloud,
+            |b, cloud| {
+                b.iter_batched(
+                    || cloud.clone(),
+                    |owned| owned.into_projected_onto_plane(black_box(&plane), None).unwrap(),
+                    criterion::BatchSize::LargeInput,
+                )
+            },
+        );
+        group.bench_with_input(
+            BenchmarkId::new("reference serial loop", &label),
+            &cloud,
+            |b, cloud| b.iter(|| reference_projection(black_box(cloud.positions()), coefficients)),
+        );
     }
     group.finish();
 }
@@ -83,15 +92,21 @@ fn proximity_filter(c: &mut Criterion) {
     for (label, cloud) in clouds(&[100_000, 1_000_000, 10_000_000]) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.sample_size(if cloud.len() >= 10_000_000 { 10 } else { 50 });
-        group.bench_with_input(BenchmarkId::new("filter_by_plane_distance", &label), &cloud, |b, cloud| {
-            b.iter(|| cloud.filter_by_plane_distance(black_box(&plane), 4.0).unwrap())
-        });
-        group.bench_with_input(BenchmarkId::new("plane_distance_indices", &label), &cloud, |b, cloud| {
-            b.iter(|| cloud.plane_distance_indices(black_box(&plane), 4.0).unwrap())
-        });
-        group.bench_with_input(BenchmarkId::new("reference serial loop", &label), &cloud, |b, cloud| {
-            b.iter(|| reference_filter(black_box(cloud.positions()), coefficients, 4.0))
-        });
+        group.bench_with_input(
+            BenchmarkId::new("filter_by_plane_distance", &label),
+            &cloud,
+            |b, cloud| b.iter(|| cloud.filter_by_plane_distance(black_box(&plane), 4.0).unwrap()),
+        );
+        group.bench_with_input(
+            BenchmarkId::new("plane_distance_indices", &label),
+            &cloud,
+            |b, cloud| b.iter(|| cloud.plane_distance_indices(black_box(&plane), 4.0).unwrap()),
+        );
+        group.bench_with_input(
+            BenchmarkId::new("reference serial loop", &label),
+            &cloud,
+            |b, cloud| b.iter(|| reference_filter(black_box(cloud.positions()), coefficients, 4.0)),
+        );
     }
     group.finish();
 }
@@ -101,14 +116,19 @@ fn other_skills(c: &mut Criterion) {
     let mut group = c.benchmark_group("plane_skills");
     for (label, cloud) in clouds(&[100_000, 1_000_000]) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
-        group.bench_with_input(BenchmarkId::new("filter_by_plane_side", &label), &cloud, |b, cloud| {
-            b.iter(|| cloud.filter_by_plane_side(black_box(&plane), true).unwrap())
-        });
+        group.bench_with_input(
+            BenchmarkId::new("filter_by_plane_side", &label),
+            &cloud,
+            |b, cloud| b.iter(|| cloud.filter_by_plane_side(black_box(&plane), true).unwrap()),
+        );
         group.bench_with_input(BenchmarkId::new("centroid", &label), &cloud, |b, cloud| {
             b.iter(|| cloud.centroid().unwrap())
         });
         group.bench_with_input(
-            BenchmarkId::new("filter_point_cloud_using_plane_defined_by_point_normal_proximity", &label),
+            BenchmarkId::new(
+                "filter_point_cloud_using_plane_defined_by_point_normal_proximity",
+                &label,
+            ),
             &cloud,
             |b, cloud| {
                 b.iter(|| {

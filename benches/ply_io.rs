@@ -38,31 +38,53 @@ fn load(c: &mut Criterion) {
     let mut files: Vec<(String, PathBuf, usize)> = Vec::new();
     for n in [100_000, 1_000_000] {
         let cloud = scene(n);
-        for (format, tag) in [(PlyFormat::BinaryLittleEndian, "binary"), (PlyFormat::Ascii, "ascii")] {
-            files.push((format!("{tag}-{n}"), write_file(dir.path(), &cloud, format, &format!("{tag}-{n}.ply")), n));
+        for (format, tag) in [
+            (PlyFormat::BinaryLittleEndian, "binary"),
+            (PlyFormat::Ascii, "ascii"),
+        ] {
+            files.push((
+                format!("{tag}-{n}"),
+                write_file(dir.path(), &cloud, format, &format!("{tag}-{n}.ply")),
+                n,
+            ));
         }
     }
     files.push((
         "binary-10000000".into(),
-        write_file(dir.path(), &scene(10_000_000), PlyFormat::BinaryLittleEndian, "binary-10M.ply"),
+        write_file(
+            dir.path(),
+            &scene(10_000_000),
+            PlyFormat::BinaryLittleEndian,
+            "binary-10M.ply",
+        ),
         10_000_000,
     ));
     if let Ok(path) = std::env::var("VITREOUS_BENCH_PLY") {
-        let n = io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY").len();
+        let n = io::load_point_cloud(&path)
+            .expect("VITREOUS_BENCH_PLY must name a readable PLY")
+            .len();
         files.push((format!("file-{n}"), PathBuf::from(path), n));
     }
     for (label, path, n) in &files {
         group.throughput(Throughput::Elements(*n as u64));
-        group.sample_size(if *n >= 10_000_000 || label.starts_with("ascii-1000000") { 10 } else { 30 });
+        group.sample_size(if *n >= 10_000_000 || label.starts_with("ascii-1000000") {
+            10
+        } else {
+            30
+        });
         group.bench_with_input(BenchmarkId::new("load raw", label), path, |b, path| {
             b.iter(|| io::load_point_cloud_with_options(path, &RAW).unwrap())
         });
-        group.bench_with_input(BenchmarkId::new("load default (drop NaN, inf, duplicates)", label), path, |b, path| {
-            b.iter(|| io::load_point_cloud(path).unwrap())
-        });
-        group.bench_with_input(BenchmarkId::new("reference std::fs::read", label), path, |b, path| {
-            b.iter(|| std::fs::read(path).unwrap())
-        });
+        group.bench_with_input(
+            BenchmarkId::new("load default (drop NaN, inf, duplicates)", label),
+            path,
+            |b, path| b.iter(|| io::load_point_cloud(path).unwrap()),
+        );
+        group.bench_with_input(
+            BenchmarkId::new("reference std::fs::read", label),
+            path,
+            |b, path| b.iter(|| std::fs::read(path).unwrap()),
+        );
     }
     group.finish();
 }
@@ -74,7 +96,10 @@ fn save(c: &mut Criterion) {
         let cloud = scene(n);
         group.throughput(Throughput::Elements(n as u64));
         group.sample_size(10);
-        for (format, tag) in [(PlyFormat::BinaryLittleEndian, "binary"), (PlyFormat::Ascii, "ascii")] {
+        for (format, tag) in [
+            (PlyFormat::BinaryLittleEndian, "binary"),
+            (PlyFormat::Ascii, "ascii"),
+        ] {
             let path = dir.path().join(format!("save-{tag}-{n}.ply"));
             group.bench_with_input(BenchmarkId::new(tag, n), &cloud, |b, cloud| {
                 b.iter(|| io::save_point_cloud_with_options(cloud, &path, format).unwrap())

@@ -96,7 +96,11 @@ where
     #[cfg(feature = "rayon")]
     {
         let mut out = Vec::new();
-        items.par_iter().with_min_len(CHUNK_LEN / 4).map(f).collect_into_vec(&mut out);
+        items
+            .par_iter()
+            .with_min_len(CHUNK_LEN / 4)
+            .map(f)
+            .collect_into_vec(&mut out);
         out
     }
     #[cfg(not(feature = "rayon"))]
@@ -148,6 +152,10 @@ where
     }
     #[cfg(not(feature = "rayon"))]
     {
-        items.iter().enumerate().map(|(index, item)| f(index, item)).collect()
+        items
+            .iter()
+            .enumerate()
+            .map(|(index, item)| f(index, item))
+            .collect()
     }
 }

@@ -40,7 +40,9 @@ impl PointCloud {
             Point3::new(x as f32, y as f32, z as f32)
         })
         .map_err(|index| non_finite_error(self.positions(), index))?;
-        let normals = self.normals().map(|normals| vec![plane_normal_f32(plane); normals.len()]);
+        let normals = self
+            .normals()
+            .map(|normals| vec![plane_normal_f32(plane); normals.len()]);
         PointCloud::from_parts(projected, normals, self.colors().map(<[_]>::to_vec))
     }
 

@@ -35,7 +35,11 @@ where
     let kept_positions = compact(positions, &keep, Point3::origin(), |index| positions[index])?;
     let normals = cloud
         .normals()
-        .map(|normals| compact(positions, &keep, nalgebra::Vector3::zeros(), |index| normals[index]))
+        .map(|normals| {
+            compact(positions, &keep, nalgebra::Vector3::zeros(), |index| {
+                normals[index]
+            })
+        })
         .transpose()?;
     let colors = cloud
         .colors()
@@ -69,7 +73,11 @@ where
         if all_finite {
             Ok(kept)
         } else {
-            Err(start + chunk.iter().position(|p| !is_finite(p)).expect("a non-finite point was seen"))
+            Err(start
+                + chunk
+                    .iter()
+                    .position(|p| !is_finite(p))
+                    .expect("a non-finite point was seen"))
         }
     });
     let parts = first_non_finite(positions, parts)?;
@@ -98,6 +106,8 @@ mod tests {
         positions[CHUNK_LEN + BLOCK_LEN + 3].z = f32::NAN;
         positions[CHUNK_LEN + BLOCK_LEN + 9].x = f32::INFINITY;
         let error = kept_indices(&positions, |_| true).unwrap_err();
-        assert!(matches!(error, crate::Error::NonFinitePoint { index, .. } if index == CHUNK_LEN + BLOCK_LEN + 3));
+        assert!(
+            matches!(error, crate::Error::NonFinitePoint { index, .. } if index == CHUNK_LEN + BLOCK_LEN + 3)
+        );
     }
 }

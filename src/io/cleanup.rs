@@ -80,7 +80,11 @@ mod tests {
         let all = clean(cloud.clone(), &options(true, true, true));
         assert_eq!(all.colors().unwrap(), &[[0, 0, 0], [2, 0, 0], [5, 0, 0]]);
         let untouched = clean(cloud.clone(), &options(false, false, false));
-        assert_eq!(format!("{untouched:?}"), format!("{cloud:?}"), "NaN != NaN, so compare the text");
+        assert_eq!(
+            format!("{untouched:?}"),
+            format!("{cloud:?}"),
+            "NaN != NaN, so compare the text"
+        );
         let keep_nan = clean(cloud.clone(), &options(false, true, true));
         assert_eq!(keep_nan.len(), 4);
         assert!(keep_nan.positions()[1].x.is_nan());
