@@ -1,12 +1,12 @@
 //! The ascii payload: one row a line (LF, CRLF or CR; blank lines skipped),
-//! values separated by spaces or tabs. Vertex rows are split into work units
-//! by a fast line scan and parsed in parallel. Every loop over a declared
+//! values separated by spaces or tabs. Vertex rows are counted and parsed in
+//! parallel pieces of the file. Every loop over a declared
 //! count consumes a line per row, so it ends with the file.
 
 use super::header::{Element, Header, PropertyKind};
 use super::vertex::{VertexLayout, VertexSlots};
 use crate::cloud::PointCloud;
-use crate::parallel::{self, CHUNK_LEN};
+use crate::parallel;
 
 /// Reads the vertex element `vertex` of an ascii file and checks the shape of
 /// every row of the other elements.
@@ -41,36 +41,72 @@ fn early_end(element: &Element, row: usize) -> String {
     )
 }
 
-/// Finds the work units of the vertex rows, then parses them in parallel.
-/// The scan meets the end of the file before any buffer is reserved, so a
-/// count the file cannot hold costs nothing.
+/// Bytes per work unit of the ascii vertex rows (each unit ends at a line end).
+const PIECE_BYTES: usize = 1 << 20;
+
+/// Reads the vertex rows in parallel: the rest of the file is cut into
+/// pieces at line ends, the rows of each piece are counted in parallel, and
+/// each piece then parses its share of the rows straight into place. No
+/// buffer is reserved before the rows are known to exist.
 fn read_vertices(
     lines: &mut Lines<'_>,
     element: &Element,
     layout: &VertexLayout,
 ) -> Result<PointCloud, String> {
     let count = element.count as usize;
-    let mut unit_starts = Vec::new();
-    for row in 0..count {
-        if row % CHUNK_LEN == 0 {
-            unit_starts.push(lines.offset);
-        }
-        lines.next_row().ok_or_else(|| early_end(element, row))?;
-    }
-    unit_starts.push(lines.offset);
     let bytes = lines.bytes;
-    let mut buffers = layout.buffers(count);
-    let parts: Vec<_> = buffers.chunks().into_iter().zip(unit_starts.windows(2)).collect();
-    let results = parallel::map_parts(parts, |unit, (mut slots, range)| {
-        let mut unit_lines = Lines::new(&bytes[..range[1]], range[0]);
-        parse_unit(&mut unit_lines, element, layout, unit * CHUNK_LEN, &mut slots)
+    let pieces = piece_bounds(bytes, lines.offset);
+    let rows_per_piece = parallel::map_parts(pieces.clone(), |_, (start, end)| {
+        let mut piece = Lines::new(&bytes[..end], start);
+        std::iter::from_fn(|| piece.next_row()).count()
     });
-    results.into_iter().collect::<Result<Vec<()>, String>>()?;
+    let mut shares = Vec::with_capacity(pieces.len());
+    let mut first_rows = Vec::with_capacity(pieces.len());
+    let mut assigned = 0;
+    for rows in rows_per_piece {
+        first_rows.push(assigned);
+        let share = rows.min(count - assigned);
+        shares.push(share);
+        assigned += share;
+    }
+    if assigned < count {
+        return Err(early_end(element, assigned));
+    }
+    let mut buffers = layout.buffers(count);
+    let work: Vec<_> = buffers
+        .split(&shares)
+        .into_iter()
+        .zip(pieces)
+        .zip(first_rows)
+        .collect();
+    let ends = parallel::map_parts(work, |_, ((mut slots, (start, end)), first_row)| {
+        let mut piece = Lines::new(&bytes[..end], start);
+        parse_rows(&mut piece, element, layout, first_row, &mut slots)?;
+        Ok(piece.offset)
+    });
+    let ends = ends.into_iter().collect::<Result<Vec<usize>, String>>()?;
+    if let Some(last) = shares.iter().rposition(|&share| share > 0) {
+        lines.offset = ends[last];
+    }
     Ok(buffers.into_cloud())
 }
 
-/// Parses the rows of one work unit into `slots`.
-fn parse_unit(
+/// `[start, end)` pieces of about [`PIECE_BYTES`] from `offset` to the end of
+/// `bytes`, each ending just after a line end (or at the end of the file).
+fn piece_bounds(bytes: &[u8], offset: usize) -> Vec<(usize, usize)> {
+    let mut pieces = Vec::new();
+    let mut start = offset.min(bytes.len());
+    while start < bytes.len() {
+        let target = (start + PIECE_BYTES).min(bytes.len());
+        let end = memchr::memchr2(b'\n', b'\r', &bytes[target..]).map_or(bytes.len(), |at| target + at + 1);
+        pieces.push((start, end));
+        start = end;
+    }
+    pieces
+}
+
+/// Parses `slots.len()` rows from `lines` into `slots`.
+fn parse_rows(
     lines: &mut Lines<'_>,
     element: &Element,
     layout: &VertexLayout,
@@ -79,7 +115,7 @@ fn parse_unit(
 ) -> Result<(), String> {
     let mut values = vec![0.0; element.properties.len()];
     for row in 0..slots.len() {
-        let line = lines.next_row().expect("the unit was measured by the same scan");
+        let line = lines.next_row().expect("the rows were counted by the same scan");
         parse_row(line, element, first_row + row, Some(&mut values))?;
         layout.store(slots, row, |index| values[index]);
     }
@@ -94,9 +130,7 @@ fn parse_row(
     row: usize,
     mut values: Option<&mut Vec<f64>>,
 ) -> Result<(), String> {
-    let mut tokens = line
-        .split(|b| matches!(b, b' ' | b'\t' | b'\x0c' | b'\x0b'))
-        .filter(|token| !token.is_empty());
+    let mut tokens = Tokens { line, position: 0 };
     for (index, property) in element.properties.iter().enumerate() {
         let mut next = |what: &str| {
             tokens.next().ok_or_else(|| {
@@ -145,6 +179,36 @@ fn parse_row(
             element.properties.len(),
             String::from_utf8_lossy(&extra[..extra.len().min(40)])
         )),
+    }
+}
+
+/// The values of one line, separated by spaces, tabs or form feeds.
+struct Tokens<'a> {
+    line: &'a [u8],
+    position: usize,
+}
+
+impl<'a> Iterator for Tokens<'a> {
+    type Item = &'a [u8];
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a [u8]> {
+        let is_separator = |b: u8| matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c');
+        let line = self.line;
+        let mut start = self.position;
+        while start < line.len() && is_separator(line[start]) {
+            start += 1;
+        }
+        if start == line.len() {
+            self.position = start;
+            return None;
+        }
+        let mut end = start + 1;
+        while end < line.len() && !is_separator(line[end]) {
+            end += 1;
+        }
+        self.position = end;
+        Some(&line[start..end])
     }
 }
 

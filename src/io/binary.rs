@@ -4,7 +4,7 @@
 
 use super::header::{Element, Format, Header, PropertyKind};
 use super::scalar::Scalar;
-use super::vertex::{VertexBuffers, VertexLayout};
+use super::vertex::{ColumnSource, VertexBuffers, VertexLayout};
 use crate::cloud::PointCloud;
 use crate::parallel::{self, CHUNK_LEN};
 
@@ -134,7 +134,8 @@ fn read_vertices(
     Ok((buffers.into_cloud(), end))
 }
 
-/// Fixed-stride rows, decoded in parallel work units of `CHUNK_LEN` rows.
+/// Fixed-stride rows, decoded in parallel work units of `CHUNK_LEN` rows,
+/// one attribute column at a time with the type dispatch outside the loop.
 fn decode_fixed_rows(
     payload: &[u8],
     stride: usize,
@@ -143,35 +144,66 @@ fn decode_fixed_rows(
     big_endian: bool,
     buffers: &mut VertexBuffers,
 ) {
-    let mut field_offsets = Vec::with_capacity(element.properties.len());
+    let mut offsets = Vec::with_capacity(element.properties.len());
     let mut offset = 0;
     for property in &element.properties {
-        field_offsets.push(offset);
+        offsets.push(offset);
         if let PropertyKind::Scalar(scalar) = property.kind {
             offset += scalar.size();
         }
     }
-    let scalar_of = |index: usize| match element.properties[index].kind {
-        PropertyKind::Scalar(scalar) => scalar,
-        PropertyKind::List { .. } => unreachable!("fixed rows hold no lists"),
-    };
-    let fields: Vec<(usize, Scalar)> = (0..element.properties.len())
-        .map(|index| (field_offsets[index], scalar_of(index)))
-        .collect();
     let parts: Vec<_> = buffers
         .chunks()
         .into_iter()
-        .zip(payload.chunks(CHUNK_LEN * stride.max(1)))
+        .zip(payload.chunks(CHUNK_LEN * stride))
         .collect();
     parallel::map_parts(parts, |_, (mut slots, rows)| {
-        for row in 0..slots.len() {
-            let bytes = &rows[row * stride..(row + 1) * stride];
-            layout.store(&mut slots, row, |index| {
-                let (start, scalar) = fields[index];
-                scalar.decode(&bytes[start..start + scalar.size()], big_endian)
-            });
-        }
+        let source = FixedRows {
+            rows,
+            stride,
+            offsets: &offsets,
+            big_endian,
+        };
+        layout.store_columns(&mut slots, &source);
     });
+}
+
+/// Rows of `stride` bytes whose properties start at `offsets`.
+struct FixedRows<'a> {
+    rows: &'a [u8],
+    stride: usize,
+    offsets: &'a [usize],
+    big_endian: bool,
+}
+
+impl ColumnSource for FixedRows<'_> {
+    fn for_each_value(&self, index: usize, scalar: Scalar, mut put: impl FnMut(usize, f64)) {
+        let offset = self.offsets[index];
+        macro_rules! column {
+            ($t:ty) => {{
+                const SIZE: usize = std::mem::size_of::<$t>();
+                for (row, bytes) in self.rows.chunks_exact(self.stride).enumerate() {
+                    let raw: [u8; SIZE] = bytes[offset..offset + SIZE].try_into().expect("SIZE bytes");
+                    let value = if self.big_endian {
+                        <$t>::from_be_bytes(raw)
+                    } else {
+                        <$t>::from_le_bytes(raw)
+                    };
+                    put(row, f64::from(value));
+                }
+            }};
+        }
+        match scalar {
+            Scalar::I8 => column!(i8),
+            Scalar::U8 => column!(u8),
+            Scalar::I16 => column!(i16),
+            Scalar::U16 => column!(u16),
+            Scalar::I32 => column!(i32),
+            Scalar::U32 => column!(u32),
+            Scalar::F32 => column!(f32),
+            Scalar::F64 => column!(f64),
+        }
+    }
 }
 
 /// Rows with lists, walked one by one; returns the offset past the rows.

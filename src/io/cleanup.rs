@@ -1,11 +1,11 @@
 //! The SDK's load-time clean-up: dropping NaN, infinite and duplicated points.
 
-use std::collections::HashSet;
-
 use nalgebra::Point3;
 
 use super::LoadOptions;
+use super::duplicates::duplicate_indices;
 use crate::cloud::PointCloud;
+use crate::parallel;
 
 /// Applies `options` to a freshly read cloud, keeping file order and, among
 /// exact duplicates, the first occurrence. Returns the cloud untouched (no
@@ -18,37 +18,31 @@ pub(crate) fn clean(cloud: PointCloud, options: &LoadOptions) -> PointCloud {
         (drop_nan && coordinates.iter().any(|v| v.is_nan()))
             || (drop_infinite && coordinates.iter().any(|v| v.is_infinite()))
     };
-    let mut seen = HashSet::with_capacity_and_hasher(
-        if options.remove_duplicated_points {
-            cloud.len()
-        } else {
-            0
-        },
-        foldhash::fast::FixedState::default(),
-    );
-    let keep: Vec<usize> = cloud
-        .positions()
-        .iter()
-        .enumerate()
-        .filter(|(_, p)| {
-            if dropped_for_value(p) {
+    let positions = cloud.positions();
+    let any_dropped_for_value = (drop_nan || drop_infinite)
+        && parallel::map_chunks(positions, |_, c| c.iter().any(dropped_for_value)).contains(&true);
+    let duplicates = if options.remove_duplicated_points {
+        // NaN never equals anything, so a NaN point is never a duplicate.
+        duplicate_indices(positions, |p| {
+            !dropped_for_value(p) && !p.iter().any(|v| v.is_nan())
+        })
+    } else {
+        Vec::new()
+    };
+    if !any_dropped_for_value && duplicates.is_empty() {
+        return cloud;
+    }
+    let mut next_duplicate = duplicates.iter().copied().peekable();
+    let keep: Vec<usize> = (0..positions.len())
+        .filter(|&index| {
+            if next_duplicate.peek() == Some(&index) {
+                next_duplicate.next();
                 return false;
             }
-            // NaN never equals anything, so a NaN point is never a duplicate.
-            !options.remove_duplicated_points || p.iter().any(|v| v.is_nan()) || seen.insert(key(p))
+            !dropped_for_value(&positions[index])
         })
-        .map(|(index, _)| index)
         .collect();
-    if keep.len() == cloud.len() {
-        cloud
-    } else {
-        cloud.gather(&keep)
-    }
-}
-
-/// The bit pattern of a position, with -0.0 and 0.0 made equal.
-fn key(point: &Point3<f32>) -> [u32; 3] {
-    [point.x, point.y, point.z].map(|v| (v + 0.0).to_bits())
+    cloud.gather(&keep)
 }
 
 #[cfg(test)]

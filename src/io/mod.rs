@@ -26,6 +26,7 @@
 mod ascii;
 mod binary;
 mod cleanup;
+mod duplicates;
 mod header;
 mod scalar;
 mod vertex;

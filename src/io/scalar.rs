@@ -93,18 +93,43 @@ impl Scalar {
     /// `nan`, `inf` or `-inf`. Float tokens are rounded to the declared type
     /// once, straight from the decimal text.
     pub(crate) fn parse(self, token: &[u8]) -> Option<f64> {
-        let text = std::str::from_utf8(token).ok()?;
+        let integer = |low: i64, high: i64| {
+            parse_integer(token)
+                .filter(|v| (low..=high).contains(v))
+                .map(|v| v as f64)
+        };
         match self {
-            Scalar::I8 => text.parse::<i8>().ok().map(f64::from),
-            Scalar::U8 => text.parse::<u8>().ok().map(f64::from),
-            Scalar::I16 => text.parse::<i16>().ok().map(f64::from),
-            Scalar::U16 => text.parse::<u16>().ok().map(f64::from),
-            Scalar::I32 => text.parse::<i32>().ok().map(f64::from),
-            Scalar::U32 => text.parse::<u32>().ok().map(f64::from),
-            Scalar::F32 => text.parse::<f32>().ok().map(f64::from),
-            Scalar::F64 => text.parse::<f64>().ok(),
+            Scalar::I8 => integer(i8::MIN.into(), i8::MAX.into()),
+            Scalar::U8 => integer(0, u8::MAX.into()),
+            Scalar::I16 => integer(i16::MIN.into(), i16::MAX.into()),
+            Scalar::U16 => integer(0, u16::MAX.into()),
+            Scalar::I32 => integer(i32::MIN.into(), i32::MAX.into()),
+            Scalar::U32 => integer(0, u32::MAX.into()),
+            Scalar::F32 => fast_float2::parse::<f32, _>(token).ok().map(f64::from),
+            Scalar::F64 => fast_float2::parse::<f64, _>(token).ok(),
         }
     }
+}
+
+/// A decimal integer with an optional sign, or `None` when it is not one or
+/// does not fit an `i64`.
+fn parse_integer(token: &[u8]) -> Option<i64> {
+    let (negative, digits) = match token.split_first()? {
+        (b'-', rest) => (true, rest),
+        (b'+', rest) => (false, rest),
+        _ => (false, token),
+    };
+    if digits.is_empty() {
+        return None;
+    }
+    let mut value: i64 = 0;
+    for &digit in digits {
+        if !digit.is_ascii_digit() {
+            return None;
+        }
+        value = value.checked_mul(10)?.checked_add(i64::from(digit - b'0'))?;
+    }
+    Some(if negative { -value } else { value })
 }
 
 #[cfg(test)]
@@ -126,5 +151,12 @@ mod tests {
         assert_eq!(Scalar::U8.parse(b"1.0"), None);
         assert!(Scalar::F32.parse(b"nan").unwrap().is_nan());
         assert_eq!(Scalar::F64.parse(b"-inf"), Some(f64::NEG_INFINITY));
+        assert_eq!(Scalar::I32.parse(b"+17"), Some(17.0));
+        assert_eq!(Scalar::U32.parse(b"-0"), Some(0.0));
+        assert_eq!(Scalar::U32.parse(b"-1"), None);
+        assert_eq!(Scalar::I32.parse(b"-"), None);
+        assert_eq!(Scalar::I32.parse(b"99999999999999999999"), None);
+        assert_eq!(Scalar::F32.parse(b"1e5x"), None);
+        assert_eq!(Scalar::F32.parse(b"0.1"), Some(f64::from(0.1f32)));
     }
 }

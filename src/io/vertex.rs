@@ -85,6 +85,36 @@ impl VertexLayout {
     }
 }
 
+/// Something that yields every row's value of one property, column-wise.
+pub(crate) trait ColumnSource {
+    /// Calls `put(row, value)` for each row's value of property `index`,
+    /// declared with type `scalar`.
+    fn for_each_value(&self, index: usize, scalar: Scalar, put: impl FnMut(usize, f64));
+}
+
+impl VertexLayout {
+    /// Stores every row of `slots` from `source`, one attribute column at a time.
+    pub(crate) fn store_columns(&self, slots: &mut VertexSlots<'_>, source: &impl ColumnSource) {
+        for (axis, &(index, scalar)) in self.position.iter().enumerate() {
+            source.for_each_value(index, scalar, |row, value| {
+                slots.positions[row][axis] = value as f32
+            });
+        }
+        if let (Some(normals), Some(normal)) = (slots.normals.as_deref_mut(), self.normal) {
+            for (axis, (index, scalar)) in normal.into_iter().enumerate() {
+                source.for_each_value(index, scalar, |row, value| normals[row][axis] = value as f32);
+            }
+        }
+        if let (Some(colors), Some(color)) = (slots.colors.as_deref_mut(), self.color) {
+            for (channel, (index, scalar)) in color.into_iter().enumerate() {
+                source.for_each_value(index, scalar, |row, value| {
+                    colors[row][channel] = color_channel(value, scalar)
+                });
+            }
+        }
+    }
+}
+
 /// One colour channel as a byte: `uchar` as is; floats in [0, 1] scaled by
 /// 255; `ushort` (16-bit colour) scaled by 255/65535; other integer types
 /// clamped to 0..=255. Every result is rounded and clamped.
@@ -94,11 +124,16 @@ fn color_channel(value: f64, scalar: Scalar) -> u8 {
         Scalar::U16 => value / 257.0,
         _ => value,
     };
-    if scaled.is_nan() {
-        0
-    } else {
-        scaled.round().clamp(0.0, 255.0) as u8
-    }
+    // Clamped to [0, 255], adding one half and truncating rounds half up;
+    // NaN stays NaN through the clamp and casts to 0.
+    (scaled.clamp(0.0, 255.0) + 0.5) as u8
+}
+
+/// The first `length` entries of an optional slice, leaving the rest in place.
+fn split_off<'a, T>(rest: &mut Option<&'a mut [T]>, length: usize) -> Option<&'a mut [T]> {
+    let (head, tail) = rest.take()?.split_at_mut(length);
+    *rest = Some(tail);
+    Some(head)
 }
 
 /// The decoded vertex attributes.
@@ -125,16 +160,29 @@ impl VertexSlots<'_> {
 impl VertexBuffers {
     /// Views of consecutive work units of `CHUNK_LEN` rows each.
     pub(crate) fn chunks(&mut self) -> Vec<VertexSlots<'_>> {
-        let mut normals = self.normals.as_deref_mut().map(|n| n.chunks_mut(CHUNK_LEN));
-        let mut colors = self.colors.as_deref_mut().map(|c| c.chunks_mut(CHUNK_LEN));
-        self.positions
-            .chunks_mut(CHUNK_LEN)
-            .map(|positions| VertexSlots {
-                positions,
-                normals: normals.as_mut().and_then(Iterator::next),
-                colors: colors.as_mut().and_then(Iterator::next),
-            })
-            .collect()
+        let count = self.positions.len();
+        let lengths: Vec<usize> = (0..count.div_ceil(CHUNK_LEN))
+            .map(|unit| CHUNK_LEN.min(count - unit * CHUNK_LEN))
+            .collect();
+        self.split(&lengths)
+    }
+
+    /// Views of consecutive runs of rows of the given lengths (summing to the row count).
+    pub(crate) fn split(&mut self, lengths: &[usize]) -> Vec<VertexSlots<'_>> {
+        let mut positions = &mut self.positions[..];
+        let mut normals = self.normals.as_deref_mut();
+        let mut colors = self.colors.as_deref_mut();
+        let mut views = Vec::with_capacity(lengths.len());
+        for &length in lengths {
+            let (head, tail) = std::mem::take(&mut positions).split_at_mut(length);
+            positions = tail;
+            views.push(VertexSlots {
+                positions: head,
+                normals: split_off(&mut normals, length),
+                colors: split_off(&mut colors, length),
+            });
+        }
+        views
     }
 
     /// A single view of every row.
