@@ -121,7 +121,111 @@ const ENTRIES: &[Entry] = &[
             })
         },
     },
+    Entry {
+        name: "segment_point_cloud_using_plane",
+        sample: CANS,
+        run: |cloud| {
+            let (plane_points, [a, b, c, d]) =
+                vitreous::segment_point_cloud_using_plane(cloud, 4.0, 3, 1000, false)?;
+            let mut outcome = cloud_outcome(plane_points, "Plane inliers:");
+            outcome.message += &format!(", plane [{a:.6}, {b:.6}, {c:.6}, {d:.3}]");
+            Ok(outcome)
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_voxel_downsampling",
+        sample: CANS,
+        run: |cloud| {
+            let down = vitreous::filter_point_cloud_using_voxel_downsampling(cloud, 5.0)?;
+            Ok(cloud_outcome(down, "Downsampled to"))
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_statistical_outlier_removal",
+        sample: CANS,
+        run: |cloud| {
+            let clean = vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)?;
+            Ok(cloud_outcome(clean, "Kept"))
+        },
+    },
+    Entry {
+        name: "pipeline_planar_surface_alignment",
+        sample: CANS,
+        run: |cloud| {
+            let filtered = step("statistical outlier removal", || {
+                vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)
+            })?;
+            let down = step("voxel downsampling", || {
+                vitreous::filter_point_cloud_using_voxel_downsampling(&filtered, 2.0)
+            })?;
+            let (plane_points, coefficients) = step("plane segmentation", || {
+                vitreous::segment_point_cloud_using_plane(&down, 4.0, 3, 1000, false)
+            })?;
+            let centroid = vitreous::calculate_point_cloud_centroid(&plane_points)?;
+            let normal = vitreous::calculate_plane_normal(coefficients)?;
+            log(
+                "INFO",
+                &format!(
+                    "  plane centroid [{:.3}, {:.3}, {:.3}], normal [{:.6}, {:.6}, {:.6}]",
+                    centroid.x, centroid.y, centroid.z, normal.x, normal.y, normal.z
+                ),
+            );
+            let projected = step("projection onto the plane", || {
+                vitreous::project_point_cloud_to_plane_defined_by_point_normal(
+                    &down, centroid, normal, false, 0.0,
+                )
+            })?;
+            Ok(cloud_outcome(projected, "Aligned"))
+        },
+    },
+    Entry {
+        name: "pipeline_planar_surface_extraction",
+        sample: CANS,
+        run: |cloud| {
+            let filtered = step("statistical outlier removal", || {
+                vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)
+            })?;
+            let down = step("voxel downsampling", || {
+                vitreous::filter_point_cloud_using_voxel_downsampling(&filtered, 2.0)
+            })?;
+            let (_, coefficients) = step("plane segmentation", || {
+                vitreous::segment_point_cloud_using_plane(&down, 4.0, 3, 1000, false)
+            })?;
+            let surface = step("plane proximity filter", || {
+                vitreous::filter_point_cloud_using_plane_proximity(&down, coefficients, 4.0)
+            })?;
+            Ok(cloud_outcome(surface, "Extracted"))
+        },
+    },
 ];
+
+/// Something a pipeline step returns, with a point count to log.
+trait StepOutput {
+    fn points(&self) -> usize;
+}
+
+impl StepOutput for PointCloud {
+    fn points(&self) -> usize {
+        self.len()
+    }
+}
+
+impl StepOutput for (PointCloud, [f64; 4]) {
+    fn points(&self) -> usize {
+        self.0.len()
+    }
+}
+
+/// Runs one pipeline step, logging its point count and time.
+fn step<T: StepOutput>(name: &str, run: impl FnOnce() -> Result<T>) -> Result<T> {
+    let start = Instant::now();
+    let output = run()?;
+    log(
+        "INFO",
+        &format!("  {name}: {} points in {:.2?}", output.points(), start.elapsed()),
+    );
+    Ok(output)
+}
 
 /// The command line: `--example NAME [--input FILE] [--output FILE]`.
 struct Arguments {

@@ -64,6 +64,13 @@ pub enum Error {
         operation: &'static str,
     },
 
+    /// Plane segmentation drew only degenerate samples (repeated or collinear points).
+    #[error("no plane found: all {iterations} samples were degenerate (repeated or collinear points)")]
+    NoPlaneFound {
+        /// Hypotheses drawn.
+        iterations: usize,
+    },
+
     /// A PLY file (or byte stream) that cannot be read as a point cloud.
     #[error("{source_name}: {message}")]
     Ply {

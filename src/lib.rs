@@ -35,6 +35,9 @@
 //! | `filter_point_cloud_using_plane_splitting` | [`filter_point_cloud_using_plane_splitting`] | [`PointCloud::filter_by_plane_side`], [`PointCloud::plane_side_indices`] |
 //! | `calculate_plane_normal` | [`calculate_plane_normal`] | [`Plane::normal`] |
 //! | `calculate_point_cloud_centroid` | [`calculate_point_cloud_centroid`] | [`PointCloud::centroid`] |
+//! | `segment_point_cloud_using_plane` | [`segment_point_cloud_using_plane`] | [`PointCloud::segment_plane`] with [`PlaneSegmentation`] |
+//! | `filter_point_cloud_using_voxel_downsampling` | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
+//! | `filter_point_cloud_using_statistical_outlier_removal` | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_outliers`] |
 //! | `io.load_point_cloud` | [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] for any reader |
 //! | `io.save_point_cloud` | [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] for any writer |
 //!
@@ -78,21 +81,32 @@ mod cloud;
 mod error;
 pub mod io;
 mod noise;
+mod outliers;
 mod parallel;
+mod partition;
 pub mod plane;
 mod plane_filter;
+mod plane_fit;
 mod projection;
+pub mod segmentation;
 mod selection;
+mod shards;
 mod skills;
 pub mod synthetic;
+mod voxel;
 
 pub use cloud::{CloudParts, PointCloud};
 pub use error::{Error, Result};
 pub use noise::WhiteNoise;
+pub use outliers::OutlierRemoval;
+pub use partition::Partition;
 pub use plane::Plane;
+pub use segmentation::{PlaneFit, PlaneSegmentation};
 pub use skills::{
     calculate_plane_normal, calculate_point_cloud_centroid,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
+    filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_voxel_downsampling,
     project_point_cloud_to_plane, project_point_cloud_to_plane_defined_by_point_normal,
+    segment_point_cloud_using_plane,
 };

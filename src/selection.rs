@@ -23,6 +23,34 @@ where
     compact(positions, &keep, 0, |index| index)
 }
 
+/// The number of points for which `keep` holds.
+///
+/// # Errors
+/// As [`kept_indices`].
+pub(crate) fn kept_count<F>(positions: &[Point3<f32>], keep: F) -> Result<usize>
+where
+    F: Fn(&Point3<f32>) -> bool + Sync + Send,
+{
+    let counts = parallel::map_chunks(positions, |chunk_index, chunk| {
+        let mut count = 0;
+        let mut all_finite = true;
+        for point in chunk {
+            all_finite &= is_finite(point);
+            count += usize::from(keep(point));
+        }
+        if all_finite {
+            Ok(count)
+        } else {
+            Err(chunk_index * CHUNK_LEN
+                + chunk
+                    .iter()
+                    .position(|p| !is_finite(p))
+                    .expect("a non-finite point was seen"))
+        }
+    });
+    Ok(first_non_finite(positions, counts)?.into_iter().sum())
+}
+
 /// The points for which `keep` holds, in input order, with all attributes.
 ///
 /// # Errors

@@ -8,7 +8,10 @@ use nalgebra::{Point3, Vector3};
 use crate::cloud::PointCloud;
 use crate::error::Result;
 use crate::noise::{WhiteNoise, check_standard_deviation};
+use crate::outliers::OutlierRemoval;
+use crate::partition::Partition;
 use crate::plane::{Plane, unit_normal};
+use crate::segmentation::{PlaneSegmentation, SDK_CONFIDENCE, SDK_SEED};
 
 /// Projects every point onto the plane through `point` with normal
 /// `plane_normal` (any non-zero length). See [`PointCloud::project_onto_plane`].
@@ -190,6 +193,96 @@ pub fn calculate_plane_normal(plane_coefficients: [f64; 4]) -> Result<Vector3<f6
 /// ```
 pub fn calculate_point_cloud_centroid(point_cloud: &PointCloud) -> Result<Point3<f64>> {
     point_cloud.centroid()
+}
+
+/// Finds the largest plane by RANSAC and returns its inliers (or, with
+/// `keep_outliers`, every other point) and its coefficients `[a, b, c, d]`
+/// (unit normal, `d >= 0`: facing the origin). See [`PointCloud::segment_plane`].
+///
+/// Uses the fixed seed [`SDK_SEED`](crate::segmentation::SDK_SEED) and stops
+/// early at confidence [`SDK_CONFIDENCE`](crate::segmentation::SDK_CONFIDENCE)
+/// (at most `max_iterations` hypotheses), so the same call gives the same
+/// plane every time. `num_initial_points > 3` fits each sample by least squares.
+///
+/// # Errors
+/// `distance_threshold` not finite or `<= 0`, `num_initial_points` below 3
+/// or above the point count, `max_iterations` 0, a non-finite position, or
+/// no non-degenerate sample.
+///
+/// ```
+/// use vitreous::{segment_point_cloud_using_plane, synthetic};
+///
+/// let scene = synthetic::engine_parts(10_000, 4);
+/// let (floor, [a, b, c, d]) = segment_point_cloud_using_plane(&scene, 2.0, 3, 1000, false)?;
+/// assert!(c.abs() > 0.999 && d.abs() < 2.0);
+/// assert!(floor.len() > 4_000);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn segment_point_cloud_using_plane(
+    point_cloud: &PointCloud,
+    distance_threshold: f64,
+    num_initial_points: usize,
+    max_iterations: usize,
+    keep_outliers: bool,
+) -> Result<(PointCloud, [f64; 4])> {
+    let params = PlaneSegmentation::new(distance_threshold)
+        .sample_size(num_initial_points)
+        .max_iterations(max_iterations)
+        .seed(SDK_SEED)
+        .confidence(SDK_CONFIDENCE);
+    let fit = point_cloud.segment_plane(&params)?;
+    let points = if keep_outliers {
+        Partition::from_kept(fit.inliers, point_cloud.len()).removed
+    } else {
+        fit.inliers
+    };
+    Ok((point_cloud.select(&points)?, fit.plane.coefficients()))
+}
+
+/// One point per occupied voxel of edge `voxel_size`, at the centroid of its
+/// points. See [`PointCloud::voxel_downsample`].
+///
+/// # Errors
+/// `voxel_size` not finite, `<= 0`, or too small for the cloud's extent; a
+/// non-finite position.
+///
+/// ```
+/// use vitreous::{filter_point_cloud_using_voxel_downsampling, synthetic};
+///
+/// let scene = synthetic::engine_parts(20_000, 2);
+/// let down = filter_point_cloud_using_voxel_downsampling(&scene, 10.0)?;
+/// assert!(down.len() < scene.len() / 4);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn filter_point_cloud_using_voxel_downsampling(
+    point_cloud: &PointCloud,
+    voxel_size: f64,
+) -> Result<PointCloud> {
+    point_cloud.voxel_downsample(voxel_size)
+}
+
+/// Drops the points whose mean distance to their `num_neighbors` nearest
+/// neighbours exceeds the global mean by more than `standard_deviation_ratio`
+/// (sample) standard deviations. See [`PointCloud::statistical_outliers`].
+///
+/// # Errors
+/// `num_neighbors` 0 or not below the point count, `standard_deviation_ratio`
+/// not finite or `<= 0`, or a non-finite position.
+///
+/// ```
+/// use vitreous::{filter_point_cloud_using_statistical_outlier_removal, synthetic};
+///
+/// let scene = synthetic::tabletop_cans(5_000, 3);
+/// let clean = filter_point_cloud_using_statistical_outlier_removal(&scene, 20, 2.0)?;
+/// assert!(clean.len() < scene.len() && clean.len() > scene.len() * 9 / 10);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn filter_point_cloud_using_statistical_outlier_removal(
+    point_cloud: &PointCloud,
+    num_neighbors: usize,
+    standard_deviation_ratio: f64,
+) -> Result<PointCloud> {
+    point_cloud.remove_statistical_outliers(&OutlierRemoval::new(num_neighbors, standard_deviation_ratio))
 }
 
 /// The noise the SDK-named projections add: checked always, drawn from a

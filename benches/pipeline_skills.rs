@@ -1,0 +1,70 @@
+//! Plane segmentation, voxel downsampling and statistical outlier removal at
+//! 100k and 1M points of the tabletop scene (`VITREOUS_BENCH_PLY=<file>` adds
+//! a real file), with an exhaustive 1000-hypothesis inlier count at 100k as
+//! the RANSAC reference measured in the same run.
+//!
+//! `cargo bench --bench pipeline_skills`
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use vitreous::{OutlierRemoval, PlaneSegmentation, PointCloud, segmentation, synthetic};
+
+fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
+    let mut clouds: Vec<(String, PointCloud)> = sizes
+        .iter()
+        .map(|&n| (format!("{n}"), synthetic::tabletop_cans(n, 2)))
+        .collect();
+    if let Ok(path) = std::env::var("VITREOUS_BENCH_PLY") {
+        let cloud =
+            vitreous::io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY");
+        clouds.push((format!("file-{}", cloud.len()), cloud));
+    }
+    clouds
+}
+
+fn segmentation(c: &mut Criterion) {
+    let mut group = c.benchmark_group("segment_plane");
+    group.sample_size(20);
+    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let all = PlaneSegmentation::new(4.0).max_iterations(1000);
+        group.bench_with_input(BenchmarkId::new("1000 hypotheses", &label), &cloud, |b, cloud| {
+            b.iter(|| cloud.segment_plane(black_box(&all)).unwrap())
+        });
+        let sdk = all.confidence(segmentation::SDK_CONFIDENCE);
+        group.bench_with_input(
+            BenchmarkId::new("early stop 0.999 (SDK default)", &label),
+            &cloud,
+            |b, cloud| b.iter(|| cloud.segment_plane(black_box(&sdk)).unwrap()),
+        );
+    }
+    group.finish();
+}
+
+fn voxels(c: &mut Criterion) {
+    let mut group = c.benchmark_group("voxel_downsample");
+    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        group.bench_with_input(BenchmarkId::new("voxel 5 mm", &label), &cloud, |b, cloud| {
+            b.iter(|| cloud.voxel_downsample(black_box(5.0)).unwrap())
+        });
+    }
+    group.finish();
+}
+
+fn outliers(c: &mut Criterion) {
+    let mut group = c.benchmark_group("statistical_outliers");
+    group.sample_size(10);
+    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let params = OutlierRemoval::new(20, 2.0);
+        group.bench_with_input(BenchmarkId::new("k 20", &label), &cloud, |b, cloud| {
+            b.iter(|| cloud.statistical_outliers(black_box(&params)).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, segmentation, voxels, outliers);
+criterion_main!(benches);

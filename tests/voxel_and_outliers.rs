@@ -1,0 +1,195 @@
+//! Voxel downsampling and statistical outlier removal against brute force.
+
+mod common;
+
+use std::collections::BTreeMap;
+
+use common::{cloud, cloud_bytes, with_threads};
+use nalgebra::{Point3, Vector3};
+use proptest::prelude::*;
+use vitreous::{
+    Error, OutlierRemoval, PointCloud, filter_point_cloud_using_statistical_outlier_removal,
+    filter_point_cloud_using_voxel_downsampling,
+};
+
+/// The voxel centroids by brute force: grid from the minimum corner, groups
+/// ordered by their first point.
+fn reference_voxels(cloud: &PointCloud, size: f64) -> Vec<(usize, [f64; 3], usize)> {
+    let positions = cloud.positions();
+    let origin: [f64; 3] = [0, 1, 2].map(|a| {
+        positions
+            .iter()
+            .map(|p| f64::from(p[a]))
+            .fold(f64::INFINITY, f64::min)
+    });
+    let mut groups: BTreeMap<[i64; 3], (usize, [f64; 3], usize)> = BTreeMap::new();
+    for (i, p) in positions.iter().enumerate() {
+        let key = [0, 1, 2].map(|a| ((f64::from(p[a]) - origin[a]) / size).floor() as i64);
+        let entry = groups.entry(key).or_insert((i, [0.0; 3], 0));
+        for a in 0..3 {
+            entry.1[a] += f64::from(p[a]);
+        }
+        entry.2 += 1;
+    }
+    let mut voxels: Vec<_> = groups.into_values().collect();
+    voxels.sort_by_key(|v| v.0);
+    voxels
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    #[test]
+    fn voxel_centroids_match_brute_force(cloud in cloud(300, 50.0), size in 0.5f64..20.0) {
+        let down = cloud.voxel_downsample(size).unwrap();
+        let expected = reference_voxels(&cloud, size);
+        prop_assert_eq!(down.len(), expected.len());
+        for (point, (_, sum, count)) in down.positions().iter().zip(&expected) {
+            for a in 0..3 {
+                prop_assert_eq!(point[a], (sum[a] / *count as f64) as f32);
+            }
+        }
+        prop_assert_eq!(down.normals().is_some(), cloud.normals().is_some());
+        prop_assert_eq!(down.colors().is_some(), cloud.colors().is_some());
+    }
+
+    #[test]
+    fn outlier_removal_matches_brute_force_knn(cloud in cloud(150, 30.0), k in 1usize..8, ratio in 0.3f64..3.0) {
+        prop_assume!(cloud.len() > k + 1);
+        let split = cloud.statistical_outliers(&OutlierRemoval::new(k, ratio)).unwrap();
+        let positions = cloud.positions();
+        let means: Vec<f64> = positions
+            .iter()
+            .map(|p| {
+                let mut d: Vec<f64> = positions.iter().map(|q| (p.cast::<f64>() - q.cast::<f64>()).norm()).collect();
+                d.sort_by(f64::total_cmp);
+                d[1..=k].iter().sum::<f64>() / k as f64
+            })
+            .collect();
+        let n = means.len() as f64;
+        let mean = means.iter().sum::<f64>() / n;
+        let std = (means.iter().map(|m| (m - mean) * (m - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+        let limit = mean + ratio * std;
+        for (i, m) in means.iter().enumerate() {
+            if (m - limit).abs() > 1e-4 * limit.max(1.0) {
+                prop_assert_eq!(split.kept.contains(&i), *m <= limit, "point {} mean {} limit {}", i, m, limit);
+            }
+        }
+        prop_assert_eq!(split.kept.len() + split.removed.len(), cloud.len());
+    }
+}
+
+#[test]
+fn voxel_attributes_are_averaged() {
+    let cloud = PointCloud::from_parts(
+        vec![
+            Point3::new(0.1, 0.1, 0.1),
+            Point3::new(0.2, 0.2, 0.2),
+            Point3::new(5.0, 5.0, 5.0),
+        ],
+        Some(vec![
+            Vector3::new(1.0, 0.0, 0.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(0.0, 0.0, 2.0),
+        ]),
+        Some(vec![[10, 20, 255], [11, 20, 0], [7, 7, 7]]),
+    )
+    .unwrap();
+    let down = filter_point_cloud_using_voxel_downsampling(&cloud, 1.0).unwrap();
+    assert_eq!(down.colors().unwrap(), &[[11, 20, 128], [7, 7, 7]]);
+    let s = std::f32::consts::FRAC_1_SQRT_2;
+    assert!((down.normals().unwrap()[0] - Vector3::new(s, s, 0.0)).norm() < 1e-6);
+    assert!((down.normals().unwrap()[1] - Vector3::new(0.0, 0.0, 1.0)).norm() < 1e-6);
+}
+
+#[test]
+fn voxel_downsampling_is_identical_for_one_and_two_threads() {
+    let scene = vitreous::synthetic::engine_parts(300_000, 6);
+    let one = with_threads(1, || scene.voxel_downsample(3.0).unwrap());
+    let two = with_threads(2, || scene.voxel_downsample(3.0).unwrap());
+    assert_eq!(cloud_bytes(&one), cloud_bytes(&two));
+    assert!(one.len() < scene.len() / 5);
+}
+
+#[test]
+fn tiny_voxels_on_large_extents_work_or_fail_clearly() {
+    let cloud = PointCloud::new(vec![Point3::new(-1.0e6, 0.0, 0.0), Point3::new(1.0e6, 1.0, 1.0)]);
+    assert_eq!(
+        cloud.voxel_downsample(1e-5).unwrap().len(),
+        2,
+        "2e11 voxels across still fit 64-bit keys"
+    );
+    let error = cloud.voxel_downsample(1e-7).unwrap_err().to_string();
+    assert!(
+        error.starts_with("voxel_size 0.0000001 is too small for the cloud's extent of 2000000 along x"),
+        "{error}"
+    );
+    for bad in [0.0, -1.0, f64::NAN] {
+        assert!(
+            cloud
+                .voxel_downsample(bad)
+                .unwrap_err()
+                .to_string()
+                .starts_with("voxel_size must be finite and > 0")
+        );
+    }
+    assert!(PointCloud::default().voxel_downsample(1.0).unwrap().is_empty());
+    let nan = PointCloud::new(vec![Point3::origin(), Point3::new(f32::NAN, 0.0, 0.0)]);
+    assert!(matches!(
+        nan.voxel_downsample(1.0),
+        Err(Error::NonFinitePoint { index: 1, .. })
+    ));
+}
+
+#[test]
+fn outlier_removal_drops_the_outliers_below_the_table() {
+    let scene = vitreous::synthetic::tabletop_cans(20_000, 8);
+    let table = vitreous::Plane::from_coefficients(vitreous::synthetic::TABLE_PLANE).unwrap();
+    let clean = filter_point_cloud_using_statistical_outlier_removal(&scene, 20, 1.0).unwrap();
+    let below = |cloud: &PointCloud| {
+        cloud
+            .positions()
+            .iter()
+            .filter(|p| table.signed_distance(p.cast::<f64>()) < -50.0)
+            .count()
+    };
+    assert!(
+        below(&clean) * 4 < below(&scene),
+        "{} of {} outliers left",
+        below(&clean),
+        below(&scene)
+    );
+    assert_eq!(clean.colors().unwrap().len(), clean.len());
+}
+
+#[test]
+fn outlier_removal_is_identical_for_one_and_two_threads() {
+    let scene = vitreous::synthetic::tabletop_cans(100_000, 9);
+    let params = OutlierRemoval::new(10, 1.5);
+    let one = with_threads(1, || scene.statistical_outliers(&params).unwrap());
+    let two = with_threads(2, || scene.statistical_outliers(&params).unwrap());
+    assert_eq!(one, two);
+}
+
+#[test]
+fn outlier_parameters_are_checked() {
+    let cloud = PointCloud::new(vec![Point3::origin(); 5]);
+    let cases = [
+        (
+            filter_point_cloud_using_statistical_outlier_removal(&cloud, 0, 1.0),
+            "num_neighbors must be > 0",
+        ),
+        (
+            filter_point_cloud_using_statistical_outlier_removal(&cloud, 5, 1.0),
+            "num_neighbors must be > 0 and below the number of points (5), got 5",
+        ),
+        (
+            filter_point_cloud_using_statistical_outlier_removal(&cloud, 2, 0.0),
+            "standard_deviation_ratio must be finite and > 0, got 0",
+        ),
+    ];
+    for (result, message) in cases {
+        let error = result.unwrap_err().to_string();
+        assert!(error.starts_with(message), "{error}");
+    }
+}
