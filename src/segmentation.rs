@@ -208,7 +208,8 @@ impl PointCloud {
     /// thread count. Each is scored on a fixed random subset of 4096 points;
     /// the four best are counted on every point (ties go to the lower
     /// hypothesis), and the winner is refit by least squares on its inliers
-    /// (in f64, about their centroid) and kept if it holds at least as many.
+    /// (in f64, about their centroid); the inliers returned are those of the
+    /// refit plane.
     /// Degenerate samples (repeated or collinear points) are skipped; the
     /// returned normal is never zero or NaN. The returned plane faces the
     /// origin (the sensor): `d >= 0`.
@@ -278,14 +279,7 @@ impl PointCloud {
         };
         let hypothesis_inliers = near(hypothesis)?;
         let (plane, inliers) = match fit_plane(positions, &hypothesis_inliers) {
-            Some(refit) => {
-                let refit_inliers = near(refit)?;
-                if refit_inliers.len() >= hypothesis_inliers.len() {
-                    (refit, refit_inliers)
-                } else {
-                    (hypothesis, hypothesis_inliers)
-                }
-            }
+            Some(refit) => (refit, near(refit)?),
             None => (hypothesis, hypothesis_inliers),
         };
         let plane = if plane.offset() < 0.0 {
