@@ -1,14 +1,14 @@
 //! Plane segmentation, voxel downsampling and statistical outlier removal at
 //! 100k and 1M points of the tabletop scene (`VITREOUS_BENCH_PLY=<file>` adds
-//! a real file), with an exhaustive 1000-hypothesis inlier count at 100k as
-//! the RANSAC reference measured in the same run.
+//! a real file), with a plain serial loop counting the inliers of 1000 planes
+//! as the RANSAC reference measured in the same run.
 //!
 //! `cargo bench --bench pipeline_skills`
 
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use vitreous::{OutlierRemoval, PlaneSegmentation, PointCloud, segmentation, synthetic};
+use vitreous::{OutlierRemoval, Plane, PlaneSegmentation, PointCloud, segmentation, synthetic};
 
 fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
     let mut clouds: Vec<(String, PointCloud)> = sizes
@@ -25,13 +25,39 @@ fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
 
 fn segmentation(c: &mut Criterion) {
     let mut group = c.benchmark_group("segment_plane");
-    group.sample_size(20);
+    group.sample_size(10);
     for (label, cloud) in clouds(&[100_000, 1_000_000]) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         let all = PlaneSegmentation::new(4.0).max_iterations(1000);
         group.bench_with_input(BenchmarkId::new("1000 hypotheses", &label), &cloud, |b, cloud| {
             b.iter(|| cloud.segment_plane(black_box(&all)).unwrap())
         });
+        let planes: Vec<Plane> = (0..1000)
+            .map(|i| {
+                let [a, b, c] = [i, i + 7919, i + 104_729]
+                    .map(|j| cloud.positions()[(j * 7_368_787) % cloud.len()].cast::<f64>());
+                Plane::from_point_normal(a, (b - a).cross(&(c - a)))
+                    .unwrap_or_else(|_| Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap())
+            })
+            .collect();
+        group.bench_with_input(
+            BenchmarkId::new("reference: plain loop counting 1000 planes", &label),
+            &cloud,
+            |b, cloud| {
+                b.iter(|| {
+                    planes
+                        .iter()
+                        .map(|plane| {
+                            cloud
+                                .positions()
+                                .iter()
+                                .filter(|p| plane.signed_distance(p.cast::<f64>()).abs() <= 4.0)
+                                .count()
+                        })
+                        .max()
+                })
+            },
+        );
         let sdk = all.confidence(segmentation::SDK_CONFIDENCE);
         group.bench_with_input(
             BenchmarkId::new("early stop 0.999 (SDK default)", &label),

@@ -133,7 +133,7 @@ where
 }
 
 /// `items.enumerate().map(f)` collected into a vector, in order.
-fn map_collect_enumerated<T, R, F>(items: &[T], f: F) -> Vec<R>
+pub(crate) fn map_collect_enumerated<T, R, F>(items: &[T], f: F) -> Vec<R>
 where
     T: Sync,
     R: Send,
@@ -158,4 +158,12 @@ where
             .map(|(index, item)| f(index, item))
             .collect()
     }
+}
+
+/// Sorts `items` (whose order is total, so the result is unique).
+pub(crate) fn sort_unstable<T: Ord + Send>(items: &mut [T]) {
+    #[cfg(feature = "rayon")]
+    items.par_sort_unstable();
+    #[cfg(not(feature = "rayon"))]
+    items.sort_unstable();
 }

@@ -1,18 +1,17 @@
 //! Voxel-grid downsampling: one point per occupied voxel, at the centroid of
-//! its points, accumulated in f64 per hash shard.
-
-use std::collections::HashMap;
+//! its points: (voxel, point) keys sorted in parallel, each voxel's run of
+//! points summed in f64.
 
 use nalgebra::{Point3, Vector3};
 
 use crate::cloud::{PointCloud, first_non_finite, is_finite};
 use crate::error::{Error, Result};
 use crate::parallel;
-use crate::shards::{SHARDS, Shards, table_hasher};
 
-/// Bits of a voxel index per axis: a key packs three into 126 bits, so a
-/// grid may span 2^42 (about 4.4e12) voxels along each axis.
-const INDEX_BITS: u32 = 42;
+/// Bits of a voxel index per axis: a sort key packs three above a 32-bit
+/// point index, so a grid may span 2^32 (about 4.3e9) voxels along each
+/// axis, 2^96 in all (PCL's 32-bit grid holds 2^31 in all).
+const INDEX_BITS: u32 = 32;
 
 /// One occupied voxel's running sums.
 #[derive(Clone, Copy)]
@@ -37,7 +36,7 @@ impl PointCloud {
     ///
     /// # Errors
     /// `voxel_size` not finite or `<= 0`, or so small that a voxel index
-    /// along some axis exceeds 2^42; a non-finite position.
+    /// along some axis exceeds 2^32; more than 2^32 points; a non-finite position.
     ///
     /// ```
     /// use nalgebra::Point3;
@@ -63,7 +62,6 @@ impl PointCloud {
             return Ok(self.clone());
         }
         let (origin, corner) = bounding_box(positions)?;
-        let index_of = |v: f32, axis: usize| ((f64::from(v) - origin[axis]) / voxel_size).floor();
         if let Some(axis) =
             (0..3).find(|&axis| (corner[axis] - origin[axis]) / voxel_size >= (1u64 << INDEX_BITS) as f64)
         {
@@ -76,42 +74,100 @@ impl PointCloud {
                 ),
             ));
         }
-        let key = |p: &Point3<f32>| {
-            let [x, y, z] = [0, 1, 2].map(|axis| index_of(p[axis], axis) as u128);
-            x | y << INDEX_BITS | z << (2 * INDEX_BITS)
-        };
-        let shards = Shards::scatter(positions, |p| Some(key(p)));
-        let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
-            let mut slots: HashMap<u128, usize, _> = HashMap::with_hasher(table_hasher());
-            let mut voxels: Vec<Voxel> = Vec::new();
-            for index in shards.indices(shard) {
-                let slot = *slots.entry(key(&positions[index])).or_insert_with(|| {
-                    voxels.push(Voxel {
-                        first: index,
-                        count: 0,
-                        position: Vector3::zeros(),
-                        normal: Vector3::zeros(),
-                        color: [0; 3],
-                    });
-                    voxels.len() - 1
+        if positions.len() > u32::MAX as usize {
+            return Err(Error::parameter(
+                "point_cloud",
+                format!(
+                    "has {} points; voxel downsampling takes at most 2^32",
+                    positions.len()
+                ),
+            ));
+        }
+        // Non-negative, so truncation is the floor.
+        let cell =
+            |p: &Point3<f32>| [0, 1, 2].map(|axis| ((f64::from(p[axis]) - origin[axis]) / voxel_size) as u64);
+        let dims = [0, 1, 2].map(|axis| ((corner[axis] - origin[axis]) / voxel_size) as u64 + 1);
+        let mut voxels = match dims[0]
+            .checked_mul(dims[1])
+            .and_then(|xy| xy.checked_mul(dims[2]))
+        {
+            // The common case: the voxel's linear index and the point index share a u64.
+            Some(cells) if cells <= u64::from(u32::MAX) => {
+                let keys = parallel::map_collect_enumerated(positions, |index, p| {
+                    let [x, y, z] = cell(p);
+                    (x + dims[0] * (y + dims[1] * z)) << 32 | index as u64
                 });
-                let voxel = &mut voxels[slot];
-                voxel.count += 1;
-                voxel.position += positions[index].coords.cast::<f64>();
-                if let Some(normals) = self.normals() {
-                    voxel.normal += normals[index].cast::<f64>();
-                }
-                if let Some(colors) = self.colors() {
-                    for (sum, channel) in voxel.color.iter_mut().zip(colors[index]) {
-                        *sum += u32::from(channel);
-                    }
-                }
+                self.sum_voxels(keys, |key| key >> 32, |key| key as u32 as usize)
             }
-            voxels
-        });
-        let mut voxels: Vec<Voxel> = per_shard.into_iter().flatten().collect();
+            _ => {
+                let keys = parallel::map_collect_enumerated(positions, |index, p| {
+                    let [x, y, z] = cell(p).map(u128::from);
+                    x << 96 | y << 64 | z << 32 | index as u128
+                });
+                self.sum_voxels(keys, |key| key >> 32, |key| key as u32 as usize)
+            }
+        };
         voxels.sort_unstable_by_key(|voxel| voxel.first);
         Ok(self.voxel_centroids(&voxels))
+    }
+
+    /// Sorts `keys` (voxel above point index) and sums each voxel's run, in
+    /// parallel pieces that end where a voxel ends.
+    fn sum_voxels<K, V, I>(&self, mut keys: Vec<K>, voxel_of: V, index_of: I) -> Vec<Voxel>
+    where
+        K: Ord + Copy + Send + Sync,
+        V: Fn(K) -> K + Sync + Send,
+        I: Fn(K) -> usize + Sync + Send,
+    {
+        parallel::sort_unstable(&mut keys);
+        let mut pieces = Vec::new();
+        let mut start = 0;
+        while start < keys.len() {
+            let mut end = (start + parallel::CHUNK_LEN).min(keys.len());
+            let voxel = voxel_of(keys[end - 1]);
+            end += keys[end..].partition_point(|&k| voxel_of(k) == voxel);
+            pieces.push((start, end));
+            start = end;
+        }
+        parallel::map_parts(pieces, |_, (start, end)| {
+            let mut voxels = Vec::new();
+            let mut run_start = start;
+            while run_start < end {
+                let voxel = voxel_of(keys[run_start]);
+                let run_end = run_start + keys[run_start..end].partition_point(|&k| voxel_of(k) == voxel);
+                voxels.push(self.accumulate(keys[run_start..run_end].iter().map(|&k| index_of(k))));
+                run_start = run_end;
+            }
+            voxels
+        })
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// The sums of one voxel's points (`indices`, ascending).
+    fn accumulate(&self, indices: impl Iterator<Item = usize>) -> Voxel {
+        let mut voxel = Voxel {
+            first: usize::MAX,
+            count: 0,
+            position: Vector3::zeros(),
+            normal: Vector3::zeros(),
+            color: [0; 3],
+        };
+        for index in indices {
+            voxel.first = voxel.first.min(index);
+            voxel.count += 1;
+            voxel.position += self.positions()[index].coords.cast::<f64>();
+            if let Some(normals) = self.normals() {
+                voxel.normal += normals[index].cast::<f64>();
+            }
+            if let Some(colors) = self.colors() {
+                for (sum, channel) in voxel.color.iter_mut().zip(colors[index]) {
+                    *sum += u32::from(channel);
+                }
+            }
+        }
+        voxel
     }
 
     /// The cloud of voxel centroids, with the attributes this cloud has.

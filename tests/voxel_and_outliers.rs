@@ -115,13 +115,13 @@ fn voxel_downsampling_is_identical_for_one_and_two_threads() {
 fn tiny_voxels_on_large_extents_work_or_fail_clearly() {
     let cloud = PointCloud::new(vec![Point3::new(-1.0e6, 0.0, 0.0), Point3::new(1.0e6, 1.0, 1.0)]);
     assert_eq!(
-        cloud.voxel_downsample(1e-5).unwrap().len(),
+        cloud.voxel_downsample(1e-3).unwrap().len(),
         2,
-        "2e11 voxels across still fit 64-bit keys"
+        "2e9 voxels along x, 1e27 in the grid"
     );
-    let error = cloud.voxel_downsample(1e-7).unwrap_err().to_string();
+    let error = cloud.voxel_downsample(1e-4).unwrap_err().to_string();
     assert!(
-        error.starts_with("voxel_size 0.0000001 is too small for the cloud's extent of 2000000 along x"),
+        error.starts_with("voxel_size 0.0001 is too small for the cloud's extent of 2000000 along x"),
         "{error}"
     );
     for bad in [0.0, -1.0, f64::NAN] {
