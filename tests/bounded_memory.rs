@@ -1,0 +1,182 @@
+//! Hostile headers and truncated files: every one gives an `Error` promptly,
+//! and no load reserves more than a small multiple of the input's size
+//! (measured with a counting global allocator).
+
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+use vitreous::io::{LoadOptions, parse_point_cloud};
+
+/// The system allocator, counting the bytes live and their peak.
+struct Counting;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+/// One test at a time: the tests of this file share the counters, and one
+/// test's inputs must not count against another's measurement.
+static MEASURING: Mutex<()> = Mutex::new(());
+
+/// Takes the measuring lock and warms the thread pool up (its first use
+/// allocates a few MB once), so that measurements see only the load.
+fn exclusive() -> std::sync::MutexGuard<'static, ()> {
+    let guard = MEASURING.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let warm_up = format!("ply\nformat ascii 1.0\nelement vertex 1\n{XYZ}end_header\n1 2 3\n");
+    parse_point_cloud(warm_up.as_bytes(), &LoadOptions::default()).unwrap();
+    guard
+}
+
+// SAFETY: every call is forwarded unchanged to `System`, which upholds the
+// `GlobalAlloc` contract; the counters only observe the sizes.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+        PEAK.fetch_max(live, Ordering::Relaxed);
+        // SAFETY: forwarded with the caller's layout.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Parses `bytes`, returning the result's error text (if any), the peak of
+/// bytes allocated meanwhile above what was live before, and the time taken.
+fn measure(bytes: &[u8]) -> (Option<String>, usize, Duration) {
+    let before = LIVE.load(Ordering::Relaxed);
+    PEAK.store(before, Ordering::Relaxed);
+    let start = Instant::now();
+    let result = parse_point_cloud(bytes, &LoadOptions::default());
+    let elapsed = start.elapsed();
+    let peak = PEAK.load(Ordering::Relaxed) - before;
+    (result.err().map(|e| e.to_string()), peak, elapsed)
+}
+
+/// The budget: a small multiple of the input plus a fixed allowance for the
+/// thread pool and header bookkeeping.
+fn budget(input_len: usize) -> usize {
+    8 * input_len + (1 << 20)
+}
+
+const XYZ: &str = "property float x\nproperty float y\nproperty float z\n";
+
+#[test]
+fn hostile_headers_fail_promptly_within_budget() {
+    let _alone = exclusive();
+    let header =
+        |format: &str, body: &str| format!("ply\nformat {format} 1.0\n{body}end_header\n").into_bytes();
+    let mut cases: Vec<(&str, Vec<u8>)> = Vec::new();
+    for format in ["ascii", "binary_little_endian", "binary_big_endian"] {
+        cases.push((
+            "4e9 vertices",
+            header(format, &format!("element vertex 4000000000\n{XYZ}")),
+        ));
+        cases.push((
+            "count above u64",
+            header(format, &format!("element vertex 99999999999999999999999\n{XYZ}")),
+        ));
+        cases.push((
+            "negative count",
+            header(format, &format!("element vertex -5\n{XYZ}")),
+        ));
+        cases.push((
+            "list of a list",
+            header(
+                format,
+                &format!("element vertex 1\n{XYZ}property list uchar list uchar int l\n"),
+            ),
+        ));
+        let mut list = header(
+            format,
+            &format!("element vertex 1\n{XYZ}element face 1\nproperty list uint int v\n"),
+        );
+        list.extend_from_slice(if format == "ascii" {
+            b"0 0 0\n4294967295 1 2 3\n".as_slice()
+        } else {
+            &[0; 12]
+        });
+        list.extend_from_slice(if format == "binary_big_endian" {
+            &[0xff, 0xff, 0xff, 0xff]
+        } else {
+            &[0xff; 4]
+        });
+        cases.push(("list of 2^32-1 items", list));
+        let mut zero_size = header(
+            format,
+            &format!("element nothing 4000000000\nelement vertex 1\n{XYZ}"),
+        );
+        zero_size.extend_from_slice(if format == "ascii" {
+            b"1 2 3\n".as_slice()
+        } else {
+            &[0; 12]
+        });
+        cases.push(("billions of zero-size rows", zero_size));
+    }
+    let mut long_line = b"ply\nformat ascii 1.0\ncomment ".to_vec();
+    long_line.resize(64 << 20, b'a');
+    long_line.extend_from_slice(b"\nelement vertex 0\nend_header\n");
+    cases.push(("a 64 MB header line", long_line));
+    for (name, bytes) in &cases {
+        let (error, peak, elapsed) = measure(bytes);
+        assert!(elapsed < Duration::from_secs(2), "{name}: took {elapsed:?}");
+        assert!(
+            peak <= budget(bytes.len()),
+            "{name}: {peak} bytes for a {}-byte input",
+            bytes.len()
+        );
+        if *name != "billions of zero-size rows" {
+            assert!(error.is_some(), "{name}: no error");
+        }
+    }
+}
+
+#[test]
+fn every_truncation_of_corpus_files_is_handled_within_budget() {
+    let _alone = exclusive();
+    let names = [
+        "ply-rs-fork/tetrahedron_little_endian.ply",
+        "ply-rs-fork/colors_normals_cameras.ply",
+        "tinyply/icosahedron_ascii.ply",
+        "assimp/cube_binary.ply",
+        "draco/test_pos_color_big_endian.ply",
+    ];
+    for name in names {
+        let Some(path) = common::shared_data(&format!("ply-corpus/{name}")) else {
+            return;
+        };
+        let bytes = std::fs::read(path).unwrap();
+        for cut in 0..bytes.len() {
+            let (_, peak, elapsed) = measure(&bytes[..cut]);
+            assert!(
+                elapsed < Duration::from_secs(1),
+                "{name} cut at {cut}: {elapsed:?}"
+            );
+            assert!(peak <= budget(cut), "{name} cut at {cut}: {peak} bytes");
+        }
+    }
+}
+
+#[test]
+fn a_real_scan_loads_within_a_small_multiple_of_its_size() {
+    let _alone = exclusive();
+    let Some(path) = common::shared_data("real/open3d/frag_115.ply") else {
+        return;
+    };
+    let bytes = std::fs::read(path).unwrap();
+    let (error, peak, _) = measure(&bytes);
+    assert!(error.is_none(), "{error:?}");
+    assert!(
+        peak <= 3 * bytes.len(),
+        "{peak} bytes for a {}-byte file",
+        bytes.len()
+    );
+}
