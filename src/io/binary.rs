@@ -4,7 +4,7 @@
 
 use super::header::{Element, Format, Header, PropertyKind};
 use super::scalar::Scalar;
-use super::vertex::{ColumnSource, VertexBuffers, VertexLayout};
+use super::vertex::{ColumnSource, VertexBuffers, VertexLayout, VertexSlots};
 use crate::cloud::PointCloud;
 use crate::parallel::{self, CHUNK_LEN};
 
@@ -31,6 +31,21 @@ pub(crate) fn read_binary(bytes: &[u8], header: &Header, vertex: usize) -> Resul
     Ok(cloud.expect("the vertex element is one of the elements"))
 }
 
+/// Checks that `elements`, starting at `offset`, are complete.
+pub(crate) fn skip_elements(
+    bytes: &[u8],
+    offset: usize,
+    elements: &[Element],
+    big_endian: bool,
+) -> Result<(), String> {
+    elements
+        .iter()
+        .try_fold(offset, |offset, element| {
+            skip_element(bytes, offset, element, big_endian)
+        })
+        .map(|_| ())
+}
+
 /// The offset just past `element`'s rows starting at `offset`.
 fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool) -> Result<usize, String> {
     check_room(bytes, offset, element)?;
@@ -49,7 +64,11 @@ fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool
 /// size fit in what remains, so no count can make the reader reserve or
 /// loop for more than the file holds.
 fn check_room(bytes: &[u8], offset: usize, element: &Element) -> Result<(), String> {
-    let remaining = bytes.len().saturating_sub(offset) as u64;
+    check_room_for(element, bytes.len().saturating_sub(offset) as u64, offset)
+}
+
+/// [`check_room`] with `remaining` bytes left at `offset`.
+pub(crate) fn check_room_for(element: &Element, remaining: u64, offset: usize) -> Result<(), String> {
     let needed = (element.min_row_size() as u64).checked_mul(element.count);
     match needed {
         Some(needed) if needed <= remaining => Ok(()),
@@ -126,7 +145,7 @@ fn read_vertices(
     let end = match element.fixed_row_size() {
         Some(stride) => {
             let payload = &bytes[offset..offset + stride * count];
-            decode_fixed_rows(payload, stride, element, layout, big_endian, &mut buffers);
+            decode_fixed_rows(payload, element, layout, big_endian, buffers.chunks());
             offset + stride * count
         }
         None => decode_walked_rows(bytes, offset, element, layout, big_endian, &mut buffers)?,
@@ -134,16 +153,17 @@ fn read_vertices(
     Ok((buffers.into_cloud(), end))
 }
 
-/// Fixed-stride rows, decoded in parallel work units of `CHUNK_LEN` rows,
-/// one attribute column at a time with the type dispatch outside the loop.
-fn decode_fixed_rows(
+/// Fixed-stride rows (no lists), decoded into consecutive work units of
+/// `CHUNK_LEN` rows (`units`, which `payload` fills exactly) in parallel, one
+/// attribute column at a time with the type dispatch outside the loop.
+pub(crate) fn decode_fixed_rows(
     payload: &[u8],
-    stride: usize,
     element: &Element,
     layout: &VertexLayout,
     big_endian: bool,
-    buffers: &mut VertexBuffers,
+    units: Vec<VertexSlots<'_>>,
 ) {
+    let stride = element.fixed_row_size().expect("fixed rows hold no lists");
     let mut offsets = Vec::with_capacity(element.properties.len());
     let mut offset = 0;
     for property in &element.properties {
@@ -152,8 +172,7 @@ fn decode_fixed_rows(
             offset += scalar.size();
         }
     }
-    let parts: Vec<_> = buffers
-        .chunks()
+    let parts: Vec<_> = units
         .into_iter()
         .zip(payload.chunks(CHUNK_LEN * stride))
         .collect();

@@ -10,7 +10,9 @@
 //!
 //! Hostile files get an [`Error::Ply`] naming the header line or the element
 //! and row, never a panic: every count is checked against the bytes that
-//! remain before anything is reserved for it.
+//! remain before anything is reserved for it. Binary files loaded from a path
+//! are streamed: the vertex rows are read in blocks, so a load needs little
+//! more memory than the cloud it returns.
 //!
 //! ```
 //! use vitreous::io;
@@ -29,6 +31,7 @@ mod cleanup;
 mod duplicates;
 mod header;
 mod scalar;
+mod stream;
 mod vertex;
 mod writer;
 
@@ -116,11 +119,16 @@ pub fn load_point_cloud(path: impl AsRef<Path>) -> Result<PointCloud> {
 /// ```
 pub fn load_point_cloud_with_options(path: impl AsRef<Path>, options: &LoadOptions) -> Result<PointCloud> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_named(&bytes, options, &path.display().to_string())
+    let cloud = stream::read_file(path)
+        .map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        })?
+        .map_err(|message| Error::Ply {
+            source_name: path.display().to_string(),
+            message,
+        })?;
+    Ok(cleanup::clean(cloud, options))
 }
 
 /// Reads a PLY stream to its end from any reader.
@@ -169,12 +177,20 @@ fn parse_named(bytes: &[u8], options: &LoadOptions, source_name: &str) -> Result
         .iter()
         .position(|element| element.name == "vertex")
         .ok_or_else(|| to_error("no 'vertex' element".into()))?;
-    let cloud = match header.format {
-        header::Format::Ascii => ascii::read_ascii(bytes, &header, vertex),
-        _ => binary::read_binary(bytes, &header, vertex),
-    }
-    .map_err(to_error)?;
+    let cloud = read_payload(bytes, &header, vertex).map_err(to_error)?;
     Ok(cleanup::clean(cloud, options))
+}
+
+/// The vertex element `vertex` of a file held in memory whose header is `header`.
+fn read_payload(
+    bytes: &[u8],
+    header: &header::Header,
+    vertex: usize,
+) -> std::result::Result<PointCloud, String> {
+    match header.format {
+        header::Format::Ascii => ascii::read_ascii(bytes, header, vertex),
+        _ => binary::read_binary(bytes, header, vertex),
+    }
 }
 
 /// Saves `cloud` as binary little-endian PLY with every attribute it has.
