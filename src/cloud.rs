@@ -25,6 +25,11 @@ pub type CloudParts = (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[
 /// # Ok::<(), vitreous::Error>(())
 /// ```
 #[derive(Debug, Clone, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "crate::serde_support::CloudFields")
+)]
 pub struct PointCloud {
     positions: Vec<Point3<f32>>,
     normals: Option<Vec<Vector3<f32>>>,

@@ -68,10 +68,17 @@
 //!   ChaCha8 stream *k*; the SDK-named projections draw a fresh seed per call,
 //!   as the SDK does.
 //!
+//! ## Interop
+//! [`PointCloud::positions_flat`] (and `normals_flat`, `colors_flat`) view
+//! the attributes as flat slices of length 3N without copying; `From`
+//! converts between a `PointCloud` and a `Vec<[f32; 3]>` reusing the buffer.
+//!
 //! ## Features
 //! - `rayon` (default): run the kernels on rayon's thread pool (or on the
 //!   caller's pool when called inside `ThreadPool::install`). Without it
 //!   everything runs serially with identical output.
+//! - `serde`: `Serialize` and `Deserialize` for [`PointCloud`] and [`Plane`];
+//!   deserialising checks the same invariants as the constructors.
 
 #![forbid(unsafe_code)]
 #![deny(missing_docs)]
@@ -79,6 +86,7 @@
 mod centroid;
 mod cloud;
 mod error;
+mod interop;
 pub mod io;
 mod noise;
 mod outliers;
@@ -90,6 +98,8 @@ mod plane_fit;
 mod projection;
 pub mod segmentation;
 mod selection;
+#[cfg(feature = "serde")]
+mod serde_support;
 mod shards;
 mod skills;
 pub mod synthetic;

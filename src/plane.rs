@@ -24,6 +24,11 @@ pub const MIN_NORMAL_LENGTH: f64 = 1e-12;
 /// # Ok::<(), vitreous::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(try_from = "[f64; 4]", into = "[f64; 4]")
+)]
 pub struct Plane {
     normal: Vector3<f64>,
     offset: f64,

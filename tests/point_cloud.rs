@@ -88,3 +88,33 @@ fn plane_normal_is_unit_and_checked() {
         );
     }
 }
+
+#[test]
+fn flat_views_share_the_buffers_and_conversions_reuse_them() {
+    let cloud = vitreous::synthetic::engine_parts(10, 3);
+    let flat = cloud.positions_flat();
+    assert_eq!(flat.len(), 3 * cloud.len());
+    assert_eq!(flat.as_ptr(), cloud.positions().as_ptr().cast::<f32>());
+    assert_eq!(
+        flat[3..6],
+        [
+            cloud.positions()[1].x,
+            cloud.positions()[1].y,
+            cloud.positions()[1].z
+        ]
+    );
+    assert_eq!(cloud.normals_flat().unwrap()[5], cloud.normals().unwrap()[1].z);
+    assert_eq!(cloud.colors_flat().unwrap().len(), 30);
+    let plain: Vec<[f32; 3]> = cloud.clone().into();
+    assert_eq!(
+        plain[9],
+        [
+            cloud.positions()[9].x,
+            cloud.positions()[9].y,
+            cloud.positions()[9].z
+        ]
+    );
+    let back = PointCloud::from(plain);
+    assert_eq!(back.positions(), cloud.positions());
+    assert!(back.normals().is_none() && back.colors().is_none());
+}
