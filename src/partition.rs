@@ -52,7 +52,7 @@ impl PointCloud {
     /// input order with every attribute.
     ///
     /// # Errors
-    /// [`Error::IndexOutOfRange`] for an index not in this cloud.
+    /// [`Error::IndexOutOfRange`](crate::Error::IndexOutOfRange) for an index not in this cloud.
     ///
     /// ```
     /// let cloud = vitreous::synthetic::tabletop_cans(1_000, 1);
