@@ -14,9 +14,11 @@ use std::time::Instant;
 
 use vitreous::{PointCloud, Result, synthetic::TABLE_PLANE};
 
-/// What an entry produced.
+/// What an entry produced: the result cloud, the plane it used or found,
+/// and a line to log.
 struct Outcome {
     cloud: Option<PointCloud>,
+    plane: Option<[f64; 4]>,
     message: String,
 }
 
@@ -30,10 +32,11 @@ struct Entry {
 const CANS: &str = "can_vertical_3_downsampled.ply";
 const ENGINE: &str = "engine_parts_0.ply";
 
-fn cloud_outcome(cloud: PointCloud, what: &str) -> Outcome {
+fn cloud_outcome(cloud: PointCloud, plane: [f64; 4], what: &str) -> Outcome {
     Outcome {
         message: format!("{what} {} points", cloud.len()),
         cloud: Some(cloud),
+        plane: Some(plane),
     }
 }
 
@@ -55,7 +58,7 @@ const ENTRIES: &[Entry] = &[
                 false,
                 0.0,
             )?;
-            Ok(cloud_outcome(projected, "Projected"))
+            Ok(cloud_outcome(projected, [0.0, 0.0, 1.0, 0.0], "Projected"))
         },
     },
     Entry {
@@ -63,7 +66,7 @@ const ENTRIES: &[Entry] = &[
         sample: ENGINE,
         run: |cloud| {
             let projected = vitreous::project_point_cloud_to_plane(cloud, [0.0, 0.0, 1.0, 0.0], false, 0.0)?;
-            Ok(cloud_outcome(projected, "Projected"))
+            Ok(cloud_outcome(projected, [0.0, 0.0, 1.0, 0.0], "Projected"))
         },
     },
     Entry {
@@ -71,7 +74,7 @@ const ENTRIES: &[Entry] = &[
         sample: CANS,
         run: |cloud| {
             let filtered = vitreous::filter_point_cloud_using_plane_proximity(cloud, TABLE_PLANE, 50.0)?;
-            Ok(cloud_outcome(filtered, "Kept"))
+            Ok(cloud_outcome(filtered, TABLE_PLANE, "Kept"))
         },
     },
     Entry {
@@ -85,7 +88,7 @@ const ENTRIES: &[Entry] = &[
                 [a, b, c],
                 4.0,
             )?;
-            Ok(cloud_outcome(filtered, "Kept"))
+            Ok(cloud_outcome(filtered, TABLE_PLANE, "Kept"))
         },
     },
     Entry {
@@ -93,7 +96,7 @@ const ENTRIES: &[Entry] = &[
         sample: CANS,
         run: |cloud| {
             let above = vitreous::filter_point_cloud_using_plane_splitting(cloud, TABLE_PLANE, true)?;
-            Ok(cloud_outcome(above, "Kept (positive side)"))
+            Ok(cloud_outcome(above, TABLE_PLANE, "Kept (positive side)"))
         },
     },
     Entry {
@@ -103,6 +106,7 @@ const ENTRIES: &[Entry] = &[
             let normal = vitreous::calculate_plane_normal(TABLE_PLANE)?;
             Ok(Outcome {
                 cloud: None,
+                plane: Some(TABLE_PLANE),
                 message: format!("Plane normal [{:.6}, {:.6}, {:.6}]", normal.x, normal.y, normal.z),
             })
         },
@@ -114,6 +118,7 @@ const ENTRIES: &[Entry] = &[
             let centroid = vitreous::calculate_point_cloud_centroid(cloud)?;
             Ok(Outcome {
                 cloud: None,
+                plane: None,
                 message: format!(
                     "Centroid [{:.3}, {:.3}, {:.3}]",
                     centroid.x, centroid.y, centroid.z
@@ -127,7 +132,7 @@ const ENTRIES: &[Entry] = &[
         run: |cloud| {
             let (plane_points, [a, b, c, d]) =
                 vitreous::segment_point_cloud_using_plane(cloud, 4.0, 3, 1000, false)?;
-            let mut outcome = cloud_outcome(plane_points, "Plane inliers:");
+            let mut outcome = cloud_outcome(plane_points, [a, b, c, d], "Plane inliers:");
             outcome.message += &format!(", plane [{a:.6}, {b:.6}, {c:.6}, {d:.3}]");
             Ok(outcome)
         },
@@ -137,7 +142,10 @@ const ENTRIES: &[Entry] = &[
         sample: CANS,
         run: |cloud| {
             let down = vitreous::filter_point_cloud_using_voxel_downsampling(cloud, 5.0)?;
-            Ok(cloud_outcome(down, "Downsampled to"))
+            Ok(Outcome {
+                plane: None,
+                ..cloud_outcome(down, TABLE_PLANE, "Downsampled to")
+            })
         },
     },
     Entry {
@@ -145,7 +153,10 @@ const ENTRIES: &[Entry] = &[
         sample: CANS,
         run: |cloud| {
             let clean = vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)?;
-            Ok(cloud_outcome(clean, "Kept"))
+            Ok(Outcome {
+                plane: None,
+                ..cloud_outcome(clean, TABLE_PLANE, "Kept")
+            })
         },
     },
     Entry {
@@ -175,7 +186,7 @@ const ENTRIES: &[Entry] = &[
                     &down, centroid, normal, false, 0.0,
                 )
             })?;
-            Ok(cloud_outcome(projected, "Aligned"))
+            Ok(cloud_outcome(projected, coefficients, "Aligned"))
         },
     },
     Entry {
@@ -194,7 +205,7 @@ const ENTRIES: &[Entry] = &[
             let surface = step("plane proximity filter", || {
                 vitreous::filter_point_cloud_using_plane_proximity(&down, coefficients, 4.0)
             })?;
-            Ok(cloud_outcome(surface, "Extracted"))
+            Ok(cloud_outcome(surface, coefficients, "Extracted"))
         },
     },
 ];
@@ -227,17 +238,19 @@ fn step<T: StepOutput>(name: &str, run: impl FnOnce() -> Result<T>) -> Result<T>
     Ok(output)
 }
 
-/// The command line: `--example NAME [--input FILE] [--output FILE]`.
+/// The command line: `--example NAME [--input FILE] [--output FILE] [--render FILE.png]`.
 struct Arguments {
     example: String,
     input: Option<PathBuf>,
     output: Option<PathBuf>,
+    render: Option<PathBuf>,
 }
 
 fn parse_arguments() -> std::result::Result<Arguments, String> {
     let mut example = None;
     let mut input = None;
     let mut output = None;
+    let mut render = None;
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let mut value = || args.next().ok_or(format!("{flag} needs a value"));
@@ -245,6 +258,7 @@ fn parse_arguments() -> std::result::Result<Arguments, String> {
             "--example" => example = Some(value()?),
             "--input" => input = Some(PathBuf::from(value()?)),
             "--output" => output = Some(PathBuf::from(value()?)),
+            "--render" => render = Some(PathBuf::from(value()?)),
             other => return Err(format!("unknown argument '{other}'")),
         }
     }
@@ -252,6 +266,7 @@ fn parse_arguments() -> std::result::Result<Arguments, String> {
         example: example.ok_or("--example <skill_name> is required")?,
         input,
         output,
+        render,
     })
 }
 
@@ -304,6 +319,49 @@ fn run(entry: &Entry, arguments: &Arguments) -> Result<()> {
             &format!("Saved {} points to {}", result.len(), path.display()),
         );
     }
+    if let Some(path) = &arguments.render {
+        render(&cloud, &outcome, entry.name, path)?;
+    }
+    Ok(())
+}
+
+/// Saves the before/after picture of `outcome` as PNG.
+#[cfg(feature = "render")]
+fn render(input: &PointCloud, outcome: &Outcome, name: &str, path: &Path) -> Result<()> {
+    use vitreous::render::{View, render_before_after};
+    let start = Instant::now();
+    let plane = outcome
+        .plane
+        .map(vitreous::Plane::from_coefficients)
+        .transpose()?;
+    let before = View::new("Input", input);
+    let before = plane.map_or(before, |plane| before.with_plane(plane));
+    let result = outcome.cloud.as_ref().unwrap_or(input);
+    let after = View::new(name, result);
+    let picture = render_before_after(&before, &after, 1600, 800);
+    let io_error = |source| vitreous::Error::Io {
+        path: path.into(),
+        source,
+    };
+    let file = std::fs::File::create(path).map_err(io_error)?;
+    picture
+        .write_png(std::io::BufWriter::new(file))
+        .map_err(io_error)?;
+    log(
+        "SUCCESS",
+        &format!("Rendered {} in {:.2?}", path.display(), start.elapsed()),
+    );
+    Ok(())
+}
+
+/// Without the `render` feature there is nothing to draw with.
+#[cfg(not(feature = "render"))]
+fn render(_: &PointCloud, outcome: &Outcome, _: &str, path: &Path) -> Result<()> {
+    let _ = outcome.plane;
+    log(
+        "ERROR",
+        &format!("cannot render {}: build with `--features render`", path.display()),
+    );
     Ok(())
 }
 

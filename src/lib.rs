@@ -77,6 +77,7 @@
 //! - `rayon` (default): run the kernels on rayon's thread pool (or on the
 //!   caller's pool when called inside `ThreadPool::install`). Without it
 //!   everything runs serially with identical output.
+//! - `render`: the `render` module draws before/after pictures of a skill as PNG.
 //! - `serde`: `Serialize` and `Deserialize` for [`PointCloud`] and [`Plane`];
 //!   deserialising checks the same invariants as the constructors.
 
@@ -96,6 +97,8 @@ pub mod plane;
 mod plane_filter;
 mod plane_fit;
 mod projection;
+#[cfg(feature = "render")]
+pub mod render;
 pub mod segmentation;
 mod selection;
 #[cfg(feature = "serde")]

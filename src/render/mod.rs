@@ -1,0 +1,312 @@
+//! Before/after pictures of a skill (feature `render`): the input on the
+//! left, the output on the right, from one camera; points in their own colours
+//! (or coloured by height), the plane as a green rectangle sized to the cloud
+//! and its normal as a red arrow, a title and point count on each half.
+//!
+//! Points are splatted into a depth buffer, so a million points render in a
+//! few tens of milliseconds.
+//!
+//! ```
+//! use vitreous::render::{View, render_before_after};
+//! use vitreous::{Plane, synthetic};
+//!
+//! let scene = synthetic::engine_parts(5_000, 1);
+//! let floor = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?;
+//! let flat = scene.project_onto_plane(&floor, None)?;
+//! let picture = render_before_after(
+//!     &View::new("Input", &scene).with_plane(floor),
+//!     &View::new("Projected", &flat),
+//!     800,
+//!     400,
+//! );
+//! assert_eq!(picture.width(), 800);
+//! # Ok::<(), vitreous::Error>(())
+//! ```
+
+mod canvas;
+
+use nalgebra::{Point3, Vector3};
+
+pub use canvas::Picture;
+
+use crate::cloud::PointCloud;
+use crate::plane::Plane;
+
+/// Height of the title band at the top of each half, in pixels.
+const TITLE_BAND: usize = 56;
+const PLANE_GREEN: [u8; 3] = [30, 170, 60];
+const NORMAL_RED: [u8; 3] = [220, 30, 30];
+
+/// One half of a picture: a titled cloud, optionally with a plane.
+#[derive(Debug, Clone, Copy)]
+pub struct View<'a> {
+    title: &'a str,
+    cloud: &'a PointCloud,
+    plane: Option<Plane>,
+}
+
+impl<'a> View<'a> {
+    /// `cloud` under the title `title`.
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::default();
+    /// let view = vitreous::render::View::new("empty", &cloud);
+    /// # let _ = view;
+    /// ```
+    #[must_use]
+    pub fn new(title: &'a str, cloud: &'a PointCloud) -> Self {
+        View {
+            title,
+            cloud,
+            plane: None,
+        }
+    }
+
+    /// The same view with `plane` drawn in it (and used as the camera's up).
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::default();
+    /// let plane = vitreous::Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?;
+    /// let view = vitreous::render::View::new("floor", &cloud).with_plane(plane);
+    /// # let _ = view;
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn with_plane(mut self, plane: Plane) -> Self {
+        self.plane = Some(plane);
+        self
+    }
+}
+
+/// `before` on the left and `after` on the right, `width` x `height` pixels
+/// in all, seen by one camera framing both clouds.
+///
+/// ```
+/// let cloud = vitreous::synthetic::tabletop_cans(2_000, 1);
+/// let view = vitreous::render::View::new("cans", &cloud);
+/// let picture = vitreous::render::render_before_after(&view, &view, 640, 320);
+/// assert_eq!(picture.height(), 320);
+/// ```
+#[must_use]
+pub fn render_before_after(before: &View<'_>, after: &View<'_>, width: usize, height: usize) -> Picture {
+    let mut picture = Picture::new(width.max(2), height.max(TITLE_BAND + 2));
+    let camera = Camera::framing(&[before, after], width / 2, height.saturating_sub(TITLE_BAND));
+    for (half, view) in [before, after].into_iter().enumerate() {
+        let left = half * (width / 2);
+        draw_points(&mut picture, &camera, view.cloud, left);
+        if let Some(plane) = view.plane {
+            draw_plane(&mut picture, &camera, &plane, view.cloud, left);
+        }
+        picture.text(left + 12, 6, view.title, true);
+        picture.text(
+            left + 12,
+            30,
+            &format!("{} points", thousands(view.cloud.len())),
+            false,
+        );
+    }
+    for y in 0..picture.height() {
+        picture.splat(
+            (width / 2) as f32,
+            y as f32 + 0.5,
+            f32::NEG_INFINITY,
+            1,
+            [200, 200, 200],
+        );
+    }
+    picture
+}
+
+/// A perspective camera looking at the clouds' centre from above and aside.
+struct Camera {
+    eye: Vector3<f64>,
+    right: Vector3<f64>,
+    up: Vector3<f64>,
+    forward: Vector3<f64>,
+    focal: f64,
+    centre_x: f64,
+    centre_y: f64,
+    up_axis: Vector3<f64>,
+    height_range: (f64, f64),
+}
+
+impl Camera {
+    fn framing(views: &[&View<'_>], width: usize, height: usize) -> Camera {
+        let up_axis = views
+            .iter()
+            .find_map(|v| v.plane)
+            .map_or(Vector3::z(), |plane| plane.normal());
+        let (low, high) = bounds(views.iter().map(|v| v.cloud));
+        let centre = (low + high) / 2.0;
+        let radius = ((high - low).norm() / 2.0).max(1e-9);
+        let helper = if up_axis.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let side = up_axis.cross(&helper).normalize();
+        let depth = up_axis.cross(&side);
+        let eye = centre + (up_axis * 0.75 + side * 0.45 - depth * 0.85).normalize() * radius * 2.6;
+        let forward = (centre - eye).normalize();
+        let right = forward.cross(&up_axis).normalize();
+        let up = right.cross(&forward);
+        let heights = views
+            .iter()
+            .flat_map(|v| {
+                v.cloud
+                    .positions()
+                    .iter()
+                    .step_by(v.cloud.len().div_ceil(20_000).max(1))
+            })
+            .map(|p| p.coords.cast::<f64>().dot(&up_axis));
+        let height_range = heights.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| {
+            (a.min(h), b.max(h))
+        });
+        Camera {
+            eye,
+            right,
+            up,
+            forward,
+            // The frame's half-size at the eye's distance of 2.6 radii holds 0.9 radii.
+            focal: (width.min(height) as f64 / 2.0) * 2.6 / 1.1,
+            centre_x: width as f64 / 2.0,
+            centre_y: TITLE_BAND as f64 + height as f64 / 2.0,
+            up_axis,
+            height_range,
+        }
+    }
+
+    /// `(x, y, depth)` of `point` on a half whose left edge is at x = 0.
+    fn project(&self, point: &Vector3<f64>) -> Option<[f32; 3]> {
+        let v = point - self.eye;
+        let depth = v.dot(&self.forward);
+        if depth <= 1e-9 {
+            return None;
+        }
+        let x = self.centre_x + self.focal * v.dot(&self.right) / depth;
+        let y = self.centre_y - self.focal * v.dot(&self.up) / depth;
+        Some([x as f32, y as f32, depth as f32])
+    }
+
+    /// A colour for a point without one: blue (low) to red (high) along the up axis.
+    fn height_color(&self, point: &Vector3<f64>) -> [u8; 3] {
+        let (low, high) = self.height_range;
+        let t = ((point.dot(&self.up_axis) - low) / (high - low).max(1e-12)).clamp(0.0, 1.0);
+        let ramp = |a: f64, b: f64, s: f64| (a + (b - a) * s).round() as u8;
+        if t < 0.5 {
+            let s = t * 2.0;
+            [ramp(40.0, 60.0, s), ramp(80.0, 190.0, s), ramp(200.0, 90.0, s)]
+        } else {
+            let s = (t - 0.5) * 2.0;
+            [ramp(60.0, 230.0, s), ramp(190.0, 80.0, s), ramp(90.0, 40.0, s)]
+        }
+    }
+}
+
+fn draw_points(picture: &mut Picture, camera: &Camera, cloud: &PointCloud, left: usize) {
+    let size = if cloud.len() > 300_000 { 1 } else { 2 };
+    for (index, point) in cloud.positions().iter().enumerate() {
+        let p = point.coords.cast::<f64>();
+        if let Some([x, y, depth]) = camera.project(&p) {
+            if x < 0.0 || x >= camera.centre_x as f32 * 2.0 {
+                continue;
+            }
+            let color = cloud
+                .colors()
+                .map_or_else(|| camera.height_color(&p), |colors| colors[index]);
+            picture.splat(x + left as f32, y, depth, size, color);
+        }
+    }
+}
+
+/// The plane as a green rectangle covering the cloud's footprint on it, with
+/// grid lines, and its normal as a red arrow from the centre.
+fn draw_plane(picture: &mut Picture, camera: &Camera, plane: &Plane, cloud: &PointCloud, left: usize) {
+    let normal = plane.normal();
+    let helper = if normal.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let a_axis = normal.cross(&helper).normalize();
+    let b_axis = normal.cross(&a_axis);
+    let origin = -plane.offset() * normal;
+    let step = cloud.len().div_ceil(50_000).max(1);
+    let (mut a_range, mut b_range) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    for point in cloud.positions().iter().step_by(step) {
+        let d = point.coords.cast::<f64>() - origin;
+        let (a, b) = (d.dot(&a_axis), d.dot(&b_axis));
+        a_range = (a_range.0.min(a), a_range.1.max(a));
+        b_range = (b_range.0.min(b), b_range.1.max(b));
+    }
+    if !a_range.0.is_finite() {
+        return;
+    }
+    let at = |a: f64, b: f64| origin + a_axis * a + b_axis * b;
+    let offset = |p: [f32; 3]| [p[0] + left as f32, p[1], p[2]];
+    let mut segment = |p: Vector3<f64>, q: Vector3<f64>, width: usize, color: [u8; 3]| {
+        if let (Some(p), Some(q)) = (camera.project(&p), camera.project(&q)) {
+            picture.line(offset(p), offset(q), width, color);
+        }
+    };
+    for k in 0..=4 {
+        let t = f64::from(k) / 4.0;
+        let (a, b) = (
+            a_range.0 + t * (a_range.1 - a_range.0),
+            b_range.0 + t * (b_range.1 - b_range.0),
+        );
+        let (width, color) = if k == 0 || k == 4 {
+            (3, PLANE_GREEN)
+        } else {
+            (1, [120, 200, 140])
+        };
+        segment(at(a, b_range.0), at(a, b_range.1), width, color);
+        segment(at(a_range.0, b), at(a_range.1, b), width, color);
+    }
+    let centre = at((a_range.0 + a_range.1) / 2.0, (b_range.0 + b_range.1) / 2.0);
+    let length = 0.3 * (a_range.1 - a_range.0).max(b_range.1 - b_range.0);
+    let tip = centre + normal * length;
+    segment(centre, tip, 3, NORMAL_RED);
+    for side in [a_axis, -a_axis] {
+        segment(
+            tip,
+            tip - normal * length * 0.2 + side * length * 0.1,
+            3,
+            NORMAL_RED,
+        );
+    }
+}
+
+/// The component-wise bounds of every finite position of `clouds`.
+fn bounds<'a>(clouds: impl Iterator<Item = &'a PointCloud>) -> (Vector3<f64>, Vector3<f64>) {
+    let mut low = Vector3::repeat(f64::INFINITY);
+    let mut high = Vector3::repeat(f64::NEG_INFINITY);
+    for cloud in clouds {
+        for point in cloud.positions().iter().filter(|p| crate::cloud::is_finite(p)) {
+            let p: Point3<f64> = point.cast();
+            low = low.inf(&p.coords);
+            high = high.sup(&p.coords);
+        }
+    }
+    if low.x.is_finite() {
+        (low, high)
+    } else {
+        (Vector3::zeros(), Vector3::repeat(1.0))
+    }
+}
+
+/// `n` with thousands separators.
+fn thousands(n: usize) -> String {
+    let digits = n.to_string();
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i).is_multiple_of(3) {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
