@@ -30,11 +30,9 @@ impl Picture {
     /// Width in pixels.
     ///
     /// ```
-    /// # #[cfg(feature = "render")] {
     /// let cloud = vitreous::synthetic::engine_parts(100, 1);
     /// let picture = vitreous::render::render_before_after(&vitreous::render::View::new("in", &cloud), &vitreous::render::View::new("out", &cloud), 400, 200);
     /// assert_eq!((picture.width(), picture.height()), (400, 200));
-    /// # }
     /// ```
     #[must_use]
     pub fn width(&self) -> usize {
@@ -44,11 +42,9 @@ impl Picture {
     /// Height in pixels.
     ///
     /// ```
-    /// # #[cfg(feature = "render")] {
     /// let cloud = vitreous::synthetic::engine_parts(100, 1);
     /// let view = vitreous::render::View::new("cloud", &cloud);
     /// assert_eq!(vitreous::render::render_before_after(&view, &view, 300, 100).height(), 100);
-    /// # }
     /// ```
     #[must_use]
     pub fn height(&self) -> usize {
@@ -58,12 +54,10 @@ impl Picture {
     /// The colour at `(x, y)` (top-left origin).
     ///
     /// ```
-    /// # #[cfg(feature = "render")] {
     /// let cloud = vitreous::synthetic::engine_parts(100, 1);
     /// let view = vitreous::render::View::new("cloud", &cloud);
     /// let picture = vitreous::render::render_before_after(&view, &view, 300, 100);
     /// assert_eq!(picture.pixel(0, 99), [250, 250, 250]);
-    /// # }
     /// ```
     #[must_use]
     pub fn pixel(&self, x: usize, y: usize) -> [u8; 3] {
@@ -76,13 +70,11 @@ impl Picture {
     /// Whatever writing to `out` or encoding returns.
     ///
     /// ```
-    /// # #[cfg(feature = "render")] {
     /// let cloud = vitreous::synthetic::engine_parts(100, 1);
     /// let view = vitreous::render::View::new("cloud", &cloud);
     /// let mut png = Vec::new();
     /// vitreous::render::render_before_after(&view, &view, 200, 100).write_png(&mut png).unwrap();
     /// assert!(png.starts_with(b"\x89PNG"));
-    /// # }
     /// ```
     pub fn write_png(&self, out: impl Write) -> std::io::Result<()> {
         let mut encoder = png::Encoder::new(out, self.width as u32, self.height as u32);
