@@ -4,6 +4,7 @@
 //! count consumes a line per row, so it ends with the file.
 
 use super::header::{Element, Header, PropertyKind};
+use super::scalar::Scalar;
 use super::vertex::{VertexLayout, VertexSlots};
 use crate::cloud::PointCloud;
 use crate::parallel;
@@ -114,12 +115,38 @@ fn parse_rows(
     slots: &mut VertexSlots<'_>,
 ) -> Result<(), String> {
     let mut values = vec![0.0; element.properties.len()];
+    let scalars: Option<Vec<Scalar>> = element
+        .properties
+        .iter()
+        .map(|property| match property.kind {
+            PropertyKind::Scalar(scalar) => Some(scalar),
+            PropertyKind::List { .. } => None,
+        })
+        .collect();
     for row in 0..slots.len() {
         let line = lines.next_row().expect("the rows were counted by the same scan");
-        parse_row(line, element, first_row + row, Some(&mut values))?;
+        let parsed = scalars.as_deref().is_some_and(|scalars| parse_scalar_row(line, scalars, &mut values));
+        if !parsed {
+            // Lists, or a bad row: the general parser reads it or says what is wrong.
+            parse_row(line, element, first_row + row, Some(&mut values))?;
+        }
         layout.store(slots, row, |index| values[index]);
     }
     Ok(())
+}
+
+/// The fast path for rows of scalars only: whether `line` holds exactly one
+/// valid value of each type in `scalars`, parsed into `values`.
+#[inline]
+fn parse_scalar_row(line: &[u8], scalars: &[Scalar], values: &mut [f64]) -> bool {
+    let mut tokens = Tokens { line, position: 0 };
+    for (slot, scalar) in values.iter_mut().zip(scalars) {
+        match tokens.next().and_then(|token| scalar.parse(token)) {
+            Some(value) => *slot = value,
+            None => return false,
+        }
+    }
+    tokens.next().is_none()
 }
 
 /// Checks one row's shape; with `values`, also parses every scalar into
@@ -140,7 +167,7 @@ fn parse_row(
                 )
             })
         };
-        let bad = |token: &[u8], scalar: super::scalar::Scalar| {
+        let bad = |token: &[u8], scalar: Scalar| {
             format!(
                 "element '{}' row {row}: property '{}': '{}' is not a valid {}",
                 element.name,
