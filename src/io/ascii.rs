@@ -125,7 +125,9 @@ fn parse_rows(
         .collect();
     for row in 0..slots.len() {
         let line = lines.next_row().expect("the rows were counted by the same scan");
-        let parsed = scalars.as_deref().is_some_and(|scalars| parse_scalar_row(line, scalars, &mut values));
+        let parsed = scalars
+            .as_deref()
+            .is_some_and(|scalars| parse_scalar_row(line, scalars, &mut values));
         if !parsed {
             // Lists, or a bad row: the general parser reads it or says what is wrong.
             parse_row(line, element, first_row + row, Some(&mut values))?;

@@ -1,69 +1,107 @@
 //! The PLY writer: every attribute the cloud has, in any of the three formats.
+//! Rows are encoded in parallel work units, a batch at a time, and written in
+//! order, so memory stays bounded by one batch.
 
 use std::io::Write;
 
 use super::PlyFormat;
 use crate::cloud::PointCloud;
+use crate::parallel::{self, CHUNK_LEN};
 
-/// Writes `cloud` as PLY to `out` (buffer it: the writer makes many small writes).
+/// Work units encoded before each write.
+const UNITS_PER_BATCH: usize = 8;
+
+/// Writes `cloud` as PLY to `out`.
 pub(crate) fn write_ply(cloud: &PointCloud, format: PlyFormat, out: &mut impl Write) -> std::io::Result<()> {
     let format_name = match format {
         PlyFormat::Ascii => "ascii",
         PlyFormat::BinaryLittleEndian => "binary_little_endian",
         PlyFormat::BinaryBigEndian => "binary_big_endian",
     };
-    write!(
-        out,
-        "ply\nformat {format_name} 1.0\ncomment written by vitreous\n"
-    )?;
-    writeln!(out, "element vertex {}", cloud.len())?;
-    out.write_all(b"property float x\nproperty float y\nproperty float z\n")?;
+    let mut header = format!("ply\nformat {format_name} 1.0\ncomment written by vitreous\n");
+    header += &format!("element vertex {}\n", cloud.len());
+    header += "property float x\nproperty float y\nproperty float z\n";
     if cloud.normals().is_some() {
-        out.write_all(b"property float nx\nproperty float ny\nproperty float nz\n")?;
+        header += "property float nx\nproperty float ny\nproperty float nz\n";
     }
     if cloud.colors().is_some() {
-        out.write_all(b"property uchar red\nproperty uchar green\nproperty uchar blue\n")?;
+        header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     }
-    out.write_all(b"end_header\n")?;
-    let mut row = Vec::with_capacity(64);
-    for index in 0..cloud.len() {
-        row.clear();
-        let position = cloud.positions()[index];
-        let normal = cloud.normals().map(|normals| normals[index]);
-        let color = cloud.colors().map(|colors| colors[index]);
-        let floats = position.iter().chain(normal.iter().flat_map(|n| n.iter()));
-        match format {
-            PlyFormat::Ascii => {
-                let mut fields: Vec<String> = floats.map(|v| format_float(*v)).collect();
-                fields.extend(color.iter().flatten().map(u8::to_string));
-                row.extend_from_slice(fields.join(" ").as_bytes());
-                row.push(b'\n');
-            }
-            PlyFormat::BinaryLittleEndian => {
-                floats.for_each(|v| row.extend_from_slice(&v.to_le_bytes()));
-                row.extend(color.iter().flatten());
-            }
-            PlyFormat::BinaryBigEndian => {
-                floats.for_each(|v| row.extend_from_slice(&v.to_be_bytes()));
-                row.extend(color.iter().flatten());
-            }
+    header += "end_header\n";
+    out.write_all(header.as_bytes())?;
+    let units: Vec<usize> = (0..cloud.len().div_ceil(CHUNK_LEN)).collect();
+    for batch in units.chunks(UNITS_PER_BATCH) {
+        let encoded = parallel::map_parts(batch.to_vec(), |_, unit| {
+            let start = unit * CHUNK_LEN;
+            encode_rows(cloud, format, start..(start + CHUNK_LEN).min(cloud.len()))
+        });
+        for bytes in encoded {
+            out.write_all(&bytes)?;
         }
-        out.write_all(&row)?;
     }
     out.flush()
 }
 
-/// The shortest decimal text that parses back to the same f32 (Rust's
-/// `Display` guarantees the round trip), with non-finite values spelled
-/// `nan`, `inf` and `-inf` as peer readers expect.
-fn format_float(value: f32) -> String {
-    if value.is_nan() {
-        "nan".into()
-    } else if value.is_infinite() {
-        if value > 0.0 { "inf".into() } else { "-inf".into() }
-    } else {
-        value.to_string()
+/// The payload bytes of rows `rows`.
+fn encode_rows(cloud: &PointCloud, format: PlyFormat, rows: std::ops::Range<usize>) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(rows.len() * if format == PlyFormat::Ascii { 96 } else { 27 });
+    let mut text = ryu::Buffer::new();
+    for index in rows {
+        let position = cloud.positions()[index];
+        let normal = cloud.normals().map(|normals| normals[index]);
+        let floats = position.iter().chain(normal.iter().flat_map(|n| n.iter()));
+        let color = cloud.colors().map(|colors| colors[index]);
+        match format {
+            PlyFormat::Ascii => {
+                for (k, value) in floats.enumerate() {
+                    if k > 0 {
+                        bytes.push(b' ');
+                    }
+                    bytes.extend_from_slice(format_float(*value, &mut text).as_bytes());
+                }
+                for channel in color.iter().flatten() {
+                    bytes.push(b' ');
+                    bytes.extend_from_slice(itoa_u8(*channel, &mut [0; 3]));
+                }
+                bytes.push(b'\n');
+            }
+            PlyFormat::BinaryLittleEndian => {
+                floats.for_each(|v| bytes.extend_from_slice(&v.to_le_bytes()));
+                bytes.extend(color.iter().flatten());
+            }
+            PlyFormat::BinaryBigEndian => {
+                floats.for_each(|v| bytes.extend_from_slice(&v.to_be_bytes()));
+                bytes.extend(color.iter().flatten());
+            }
+        }
     }
+    bytes
+}
+
+/// The shortest decimal text that parses back to the same f32 (`ryu`), with
+/// non-finite values spelled `nan`, `inf` and `-inf` as peer readers expect.
+fn format_float(value: f32, text: &mut ryu::Buffer) -> &str {
+    if value.is_nan() {
+        "nan"
+    } else if value.is_infinite() {
+        if value > 0.0 { "inf" } else { "-inf" }
+    } else {
+        text.format_finite(value)
+    }
+}
+
+/// The decimal digits of `value`, in `digits`.
+fn itoa_u8(value: u8, digits: &mut [u8; 3]) -> &[u8] {
+    let [hundreds, tens, ones] = [value / 100, value / 10 % 10, value % 10].map(|d| b'0' + d);
+    *digits = [hundreds, tens, ones];
+    let skip = if value >= 100 {
+        0
+    } else if value >= 10 {
+        1
+    } else {
+        2
+    };
+    &digits[skip..]
 }
 
 #[cfg(test)]
@@ -72,10 +110,23 @@ mod tests {
 
     #[test]
     fn floats_print_shortest_and_round_trip() {
+        let mut text = ryu::Buffer::new();
         for value in [0.1f32, -0.0, 1e-45, 3.4028235e38, 123456.79, f32::MIN_POSITIVE] {
-            let text = format_float(value);
-            assert_eq!(text.parse::<f32>().unwrap().to_bits(), value.to_bits(), "{text}");
+            let printed = format_float(value, &mut text).to_string();
+            assert_eq!(
+                printed.parse::<f32>().unwrap().to_bits(),
+                value.to_bits(),
+                "{printed}"
+            );
         }
-        assert_eq!(format_float(f32::NEG_INFINITY), "-inf");
+        assert_eq!(format_float(f32::NEG_INFINITY, &mut text), "-inf");
+        assert_eq!(format_float(0.1, &mut text), "0.1");
+    }
+
+    #[test]
+    fn bytes_print_in_decimal() {
+        for value in [0u8, 7, 10, 99, 100, 255] {
+            assert_eq!(itoa_u8(value, &mut [0; 3]), value.to_string().as_bytes());
+        }
     }
 }
