@@ -2,7 +2,7 @@
 //!
 //! ```sh
 //! cargo run --release --example vitreous_examples -- --example <skill_name> \
-//!     [--input <file.ply>] [--output <file.ply>]
+//!     [--input <file.ply>] [--output <file.ply>] [--render <file.png>] [--rerun <file.rrd> | --rerun-spawn]
 //! ```
 //!
 //! Each entry loads a sample scene (or `--input`), runs one skill with the
@@ -244,6 +244,14 @@ struct Arguments {
     input: Option<PathBuf>,
     output: Option<PathBuf>,
     render: Option<PathBuf>,
+    rerun: Option<RerunTarget>,
+}
+
+/// Where `--rerun FILE.rrd` or `--rerun-spawn` sends the recording.
+#[derive(Clone)]
+enum RerunTarget {
+    File(PathBuf),
+    Spawn,
 }
 
 fn parse_arguments() -> std::result::Result<Arguments, String> {
@@ -251,6 +259,7 @@ fn parse_arguments() -> std::result::Result<Arguments, String> {
     let mut input = None;
     let mut output = None;
     let mut render = None;
+    let mut rerun = None;
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
         let mut value = || args.next().ok_or(format!("{flag} needs a value"));
@@ -259,6 +268,8 @@ fn parse_arguments() -> std::result::Result<Arguments, String> {
             "--input" => input = Some(PathBuf::from(value()?)),
             "--output" => output = Some(PathBuf::from(value()?)),
             "--render" => render = Some(PathBuf::from(value()?)),
+            "--rerun" => rerun = Some(RerunTarget::File(PathBuf::from(value()?))),
+            "--rerun-spawn" => rerun = Some(RerunTarget::Spawn),
             other => return Err(format!("unknown argument '{other}'")),
         }
     }
@@ -267,6 +278,7 @@ fn parse_arguments() -> std::result::Result<Arguments, String> {
         input,
         output,
         render,
+        rerun,
     })
 }
 
@@ -322,6 +334,48 @@ fn run(entry: &Entry, arguments: &Arguments) -> Result<()> {
     if let Some(path) = &arguments.render {
         render(&cloud, &outcome, entry.name, path)?;
     }
+    if let Some(target) = &arguments.rerun {
+        log_to_rerun(&cloud, &outcome, entry.name, target)?;
+    }
+    Ok(())
+}
+
+/// Sends input, plane and output to the Rerun viewer (a file or a spawned viewer).
+#[cfg(feature = "rerun")]
+fn log_to_rerun(input: &PointCloud, outcome: &Outcome, name: &str, target: &RerunTarget) -> Result<()> {
+    let builder = rerun::RecordingStreamBuilder::new("vitreous_examples");
+    let recording = match target {
+        RerunTarget::File(path) => builder.save(path),
+        RerunTarget::Spawn => builder.spawn(),
+    };
+    let rerun_error = |error: &dyn std::fmt::Display| vitreous::Error::Io {
+        path: "<rerun>".into(),
+        source: std::io::Error::other(error.to_string()),
+    };
+    let recording = recording.map_err(|e| rerun_error(&e))?;
+    let plane = outcome
+        .plane
+        .map(vitreous::Plane::from_coefficients)
+        .transpose()?;
+    let output = outcome.cloud.as_ref().unwrap_or(input);
+    vitreous::rerun_log::log_before_after(&recording, input, plane.as_ref(), output, name)
+        .map_err(|e| rerun_error(&e))?;
+    recording.flush_blocking().map_err(|e| rerun_error(&e))?;
+    log("SUCCESS", "Logged input and output to Rerun");
+    Ok(())
+}
+
+/// Without the `rerun` feature there is no viewer to log to.
+#[cfg(not(feature = "rerun"))]
+fn log_to_rerun(_: &PointCloud, _: &Outcome, _: &str, target: &RerunTarget) -> Result<()> {
+    let what = match target {
+        RerunTarget::File(path) => path.display().to_string(),
+        RerunTarget::Spawn => "a spawned viewer".into(),
+    };
+    log(
+        "ERROR",
+        &format!("cannot log to {what}: build with `--features rerun`"),
+    );
     Ok(())
 }
 

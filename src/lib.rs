@@ -78,6 +78,8 @@
 //!   caller's pool when called inside `ThreadPool::install`). Without it
 //!   everything runs serially with identical output.
 //! - `render`: the `render` module draws before/after pictures of a skill as PNG.
+//! - `rerun`: the `rerun_log` module logs a skill's input (with its plane) and
+//!   output to the Rerun viewer in two views, with the official `rerun` SDK.
 //! - `serde`: `Serialize` and `Deserialize` for [`PointCloud`] and [`Plane`];
 //!   deserialising checks the same invariants as the constructors.
 
@@ -99,6 +101,8 @@ mod plane_fit;
 mod projection;
 #[cfg(feature = "render")]
 pub mod render;
+#[cfg(feature = "rerun")]
+pub mod rerun_log;
 pub mod segmentation;
 mod selection;
 #[cfg(feature = "serde")]

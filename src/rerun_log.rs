@@ -1,0 +1,116 @@
+//! Logging a skill's input and output to the Rerun viewer (feature `rerun`),
+//! as the SDK's examples do: the input cloud with the plane as a green
+//! rectangle and its normal as a red arrow under `input/`, the output cloud
+//! under `output/`, and a blueprint showing the two side by side.
+
+use nalgebra::Vector3;
+
+use crate::cloud::PointCloud;
+use crate::plane::Plane;
+
+/// The green of the plane rectangle and the red of its normal.
+const PLANE_GREEN: [u8; 3] = [30, 170, 60];
+const NORMAL_RED: [u8; 3] = [220, 30, 30];
+
+/// Logs `input` (with `plane`, if any) and `output` to `recording`, and sends
+/// a blueprint of two 3D views, "input" and "output", side by side.
+///
+/// # Errors
+/// Whatever the recording stream reports.
+///
+/// ```
+/// use vitreous::{Plane, synthetic};
+///
+/// let (recording, storage) = rerun::RecordingStreamBuilder::new("vitreous_doc").memory()?;
+/// let scene = synthetic::engine_parts(1_000, 1);
+/// let floor = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap();
+/// let flat = scene.project_onto_plane(&floor, None).unwrap();
+/// vitreous::rerun_log::log_before_after(&recording, &scene, Some(&floor), &flat, "projection")?;
+/// recording.flush_blocking()?;
+/// assert!(!storage.take().is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn log_before_after(
+    recording: &rerun::RecordingStream,
+    input: &PointCloud,
+    plane: Option<&Plane>,
+    output: &PointCloud,
+    output_name: &str,
+) -> rerun::RecordingStreamResult<()> {
+    use rerun::blueprint::{Blueprint, BlueprintActivation, Horizontal, Spatial3DView};
+    let layout = Horizontal::new([
+        Spatial3DView::new("input").with_origin("input").into(),
+        Spatial3DView::new(output_name).with_origin("output").into(),
+    ]);
+    Blueprint::new(layout).send(recording, BlueprintActivation::default())?;
+    recording.log("input/points", &points(input))?;
+    recording.log("output/points", &points(output))?;
+    if let Some(plane) = plane {
+        let (outline, centre, size) = plane_outline(plane, input);
+        recording.log(
+            "input/plane",
+            &rerun::LineStrips3D::new([outline]).with_colors([color(PLANE_GREEN)]),
+        )?;
+        let normal = plane.normal().cast::<f32>() * (0.3 * size);
+        recording.log(
+            "input/plane_normal",
+            &rerun::Arrows3D::from_vectors([[normal.x, normal.y, normal.z]])
+                .with_origins([centre])
+                .with_colors([color(NORMAL_RED)]),
+        )?;
+    }
+    Ok(())
+}
+
+fn color([r, g, b]: [u8; 3]) -> rerun::Color {
+    rerun::Color::from_rgb(r, g, b)
+}
+
+/// A cloud as Rerun points, with its colours when it has them.
+fn points(cloud: &PointCloud) -> rerun::Points3D {
+    let points = rerun::Points3D::new(cloud.positions().iter().map(|p| [p.x, p.y, p.z]));
+    match cloud.colors() {
+        Some(colors) => points.with_colors(colors.iter().map(|&c| color(c))),
+        None => points,
+    }
+}
+
+/// The closed rectangle of the cloud's footprint on `plane`, its centre and
+/// its larger side.
+fn plane_outline(plane: &Plane, cloud: &PointCloud) -> (Vec<[f32; 3]>, [f32; 3], f32) {
+    let normal = plane.normal();
+    let helper = if normal.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let a_axis = normal.cross(&helper).normalize();
+    let b_axis = normal.cross(&a_axis);
+    let origin = -plane.offset() * normal;
+    let step = cloud.len().div_ceil(50_000).max(1);
+    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for point in cloud.positions().iter().step_by(step) {
+        let d = point.coords.cast::<f64>() - origin;
+        for (k, axis) in [a_axis, b_axis].iter().enumerate() {
+            low[k] = low[k].min(d.dot(axis));
+            high[k] = high[k].max(d.dot(axis));
+        }
+    }
+    if !low[0].is_finite() {
+        (low, high) = ([-1.0; 2], [1.0; 2]);
+    }
+    let at = |a: f64, b: f64| {
+        let p = (origin + a_axis * a + b_axis * b).cast::<f32>();
+        [p.x, p.y, p.z]
+    };
+    let outline = vec![
+        at(low[0], low[1]),
+        at(high[0], low[1]),
+        at(high[0], high[1]),
+        at(low[0], high[1]),
+        at(low[0], low[1]),
+    ];
+    let centre = at((low[0] + high[0]) / 2.0, (low[1] + high[1]) / 2.0);
+    let size = (high[0] - low[0]).max(high[1] - low[1]) as f32;
+    (outline, centre, size)
+}
