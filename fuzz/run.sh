@@ -22,5 +22,6 @@ for target in ply_header ply_binary ply_ascii; do
     echo "=== $target for ${seconds}s"
     cargo fuzz run --sanitizer none "$target" "corpus/$target" -- \
         -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10 \
-        -artifact_prefix="artifacts/$target/" -print_final_stats=1 2>&1 | tail -25
+        -artifact_prefix="artifacts/$target/" -print_final_stats=1 2>&1 |
+        grep -E '^#[0-9]+.*(DONE|cov:)|stat::|ERROR|SUMMARY|panicked|Test unit written' | tail -8
 done
