@@ -163,15 +163,7 @@ const ENTRIES: &[Entry] = &[
         name: "pipeline_planar_surface_alignment",
         sample: CANS,
         run: |cloud| {
-            let filtered = step("statistical outlier removal", || {
-                vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)
-            })?;
-            let down = step("voxel downsampling", || {
-                vitreous::filter_point_cloud_using_voxel_downsampling(&filtered, 2.0)
-            })?;
-            let (plane_points, coefficients) = step("plane segmentation", || {
-                vitreous::segment_point_cloud_using_plane(&down, 4.0, 3, 1000, false)
-            })?;
+            let (down, (plane_points, coefficients)) = clean_and_segment(cloud)?;
             let centroid = vitreous::calculate_point_cloud_centroid(&plane_points)?;
             let normal = vitreous::calculate_plane_normal(coefficients)?;
             log(
@@ -193,15 +185,7 @@ const ENTRIES: &[Entry] = &[
         name: "pipeline_planar_surface_extraction",
         sample: CANS,
         run: |cloud| {
-            let filtered = step("statistical outlier removal", || {
-                vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)
-            })?;
-            let down = step("voxel downsampling", || {
-                vitreous::filter_point_cloud_using_voxel_downsampling(&filtered, 2.0)
-            })?;
-            let (_, coefficients) = step("plane segmentation", || {
-                vitreous::segment_point_cloud_using_plane(&down, 4.0, 3, 1000, false)
-            })?;
+            let (down, (_, coefficients)) = clean_and_segment(cloud)?;
             let surface = step("plane proximity filter", || {
                 vitreous::filter_point_cloud_using_plane_proximity(&down, coefficients, 4.0)
             })?;
@@ -209,6 +193,21 @@ const ENTRIES: &[Entry] = &[
         },
     },
 ];
+
+/// The pipelines' shared start: outlier removal, voxel downsampling and plane
+/// segmentation, each logged; returns the downsampled cloud and the segmentation.
+fn clean_and_segment(cloud: &PointCloud) -> Result<(PointCloud, (PointCloud, [f64; 4]))> {
+    let filtered = step("statistical outlier removal", || {
+        vitreous::filter_point_cloud_using_statistical_outlier_removal(cloud, 20, 2.0)
+    })?;
+    let down = step("voxel downsampling", || {
+        vitreous::filter_point_cloud_using_voxel_downsampling(&filtered, 2.0)
+    })?;
+    let segmented = step("plane segmentation", || {
+        vitreous::segment_point_cloud_using_plane(&down, 4.0, 3, 1000, false)
+    })?;
+    Ok((down, segmented))
+}
 
 /// Something a pipeline step returns, with a point count to log.
 trait StepOutput {

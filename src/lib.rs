@@ -89,6 +89,8 @@
 mod centroid;
 mod cloud;
 mod error;
+#[cfg(any(feature = "render", feature = "rerun"))]
+mod footprint;
 mod interop;
 pub mod io;
 mod noise;

@@ -3,9 +3,8 @@
 //! rectangle and its normal as a red arrow under `input/`, the output cloud
 //! under `output/`, and a blueprint showing the two side by side.
 
-use nalgebra::Vector3;
-
 use crate::cloud::PointCloud;
+use crate::footprint::Footprint;
 use crate::plane::Plane;
 
 /// The green of the plane rectangle and the red of its normal.
@@ -45,17 +44,27 @@ pub fn log_before_after(
     Blueprint::new(layout).send(recording, BlueprintActivation::default())?;
     recording.log("input/points", &points(input))?;
     recording.log("output/points", &points(output))?;
-    if let Some(plane) = plane {
-        let (outline, centre, size) = plane_outline(plane, input);
+    if let Some((plane, footprint)) = plane.and_then(|plane| Some((plane, Footprint::of(plane, input)?))) {
+        let corner = |s: f64, t: f64| {
+            let p = footprint.at(s, t).cast::<f32>();
+            [p.x, p.y, p.z]
+        };
+        let outline = [
+            corner(0.0, 0.0),
+            corner(1.0, 0.0),
+            corner(1.0, 1.0),
+            corner(0.0, 1.0),
+            corner(0.0, 0.0),
+        ];
         recording.log(
             "input/plane",
             &rerun::LineStrips3D::new([outline]).with_colors([color(PLANE_GREEN)]),
         )?;
-        let normal = plane.normal().cast::<f32>() * (0.3 * size);
+        let normal = plane.normal().cast::<f32>() * (0.3 * footprint.size() as f32);
         recording.log(
             "input/plane_normal",
             &rerun::Arrows3D::from_vectors([[normal.x, normal.y, normal.z]])
-                .with_origins([centre])
+                .with_origins([corner(0.5, 0.5)])
                 .with_colors([color(NORMAL_RED)]),
         )?;
     }
@@ -73,44 +82,4 @@ fn points(cloud: &PointCloud) -> rerun::Points3D {
         Some(colors) => points.with_colors(colors.iter().map(|&c| color(c))),
         None => points,
     }
-}
-
-/// The closed rectangle of the cloud's footprint on `plane`, its centre and
-/// its larger side.
-fn plane_outline(plane: &Plane, cloud: &PointCloud) -> (Vec<[f32; 3]>, [f32; 3], f32) {
-    let normal = plane.normal();
-    let helper = if normal.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let a_axis = normal.cross(&helper).normalize();
-    let b_axis = normal.cross(&a_axis);
-    let origin = -plane.offset() * normal;
-    let step = cloud.len().div_ceil(50_000).max(1);
-    let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for point in cloud.positions().iter().step_by(step) {
-        let d = point.coords.cast::<f64>() - origin;
-        for (k, axis) in [a_axis, b_axis].iter().enumerate() {
-            low[k] = low[k].min(d.dot(axis));
-            high[k] = high[k].max(d.dot(axis));
-        }
-    }
-    if !low[0].is_finite() {
-        (low, high) = ([-1.0; 2], [1.0; 2]);
-    }
-    let at = |a: f64, b: f64| {
-        let p = (origin + a_axis * a + b_axis * b).cast::<f32>();
-        [p.x, p.y, p.z]
-    };
-    let outline = vec![
-        at(low[0], low[1]),
-        at(high[0], low[1]),
-        at(high[0], high[1]),
-        at(low[0], high[1]),
-        at(low[0], low[1]),
-    ];
-    let centre = at((low[0] + high[0]) / 2.0, (low[1] + high[1]) / 2.0);
-    let size = (high[0] - low[0]).max(high[1] - low[1]) as f32;
-    (outline, centre, size)
 }

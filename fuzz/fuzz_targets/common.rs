@@ -45,3 +45,14 @@ pub fn header_and_payload<'a>(data: &'a [u8], format: &str) -> Option<(Vec<u8>, 
     header += "end_header\n";
     Some((header.into_bytes(), rest))
 }
+
+/// A whole file: the generated header with the line ending `selector`
+/// chooses (LF, CRLF or CR), then the rest of the input as payload.
+pub fn file(selector: u8, data: &[u8], format: &str) -> Option<Vec<u8>> {
+    let (header, payload) = header_and_payload(data, format)?;
+    let line_end: &[u8] = [b"\n".as_slice(), b"\r\n", b"\r"][usize::from(selector >> 1) % 3];
+    let mut file: Vec<u8> =
+        header.split(|b| *b == b'\n').filter(|l| !l.is_empty()).flat_map(|l| [l, line_end]).flatten().copied().collect();
+    file.extend_from_slice(payload);
+    Some(file)
+}

@@ -30,6 +30,7 @@ use nalgebra::{Point3, Vector3};
 pub use canvas::Picture;
 
 use crate::cloud::PointCloud;
+use crate::footprint::Footprint;
 use crate::plane::Plane;
 
 /// Height of the title band at the top of each half, in pixels.
@@ -222,30 +223,9 @@ fn draw_points(picture: &mut Picture, camera: &Camera, cloud: &PointCloud, left:
 /// The plane as a green rectangle covering the cloud's footprint on it, with
 /// grid lines, and its normal as a red arrow from the centre.
 fn draw_plane(picture: &mut Picture, camera: &Camera, plane: &Plane, cloud: &PointCloud, left: usize) {
-    let normal = plane.normal();
-    let helper = if normal.x.abs() < 0.9 {
-        Vector3::x()
-    } else {
-        Vector3::y()
-    };
-    let a_axis = normal.cross(&helper).normalize();
-    let b_axis = normal.cross(&a_axis);
-    let origin = -plane.offset() * normal;
-    let step = cloud.len().div_ceil(50_000).max(1);
-    let (mut a_range, mut b_range) = (
-        (f64::INFINITY, f64::NEG_INFINITY),
-        (f64::INFINITY, f64::NEG_INFINITY),
-    );
-    for point in cloud.positions().iter().step_by(step) {
-        let d = point.coords.cast::<f64>() - origin;
-        let (a, b) = (d.dot(&a_axis), d.dot(&b_axis));
-        a_range = (a_range.0.min(a), a_range.1.max(a));
-        b_range = (b_range.0.min(b), b_range.1.max(b));
-    }
-    if !a_range.0.is_finite() {
+    let Some(footprint) = Footprint::of(plane, cloud) else {
         return;
-    }
-    let at = |a: f64, b: f64| origin + a_axis * a + b_axis * b;
+    };
     let offset = |p: [f32; 3]| [p[0] + left as f32, p[1], p[2]];
     let mut segment = |p: Vector3<f64>, q: Vector3<f64>, width: usize, color: [u8; 3]| {
         if let (Some(p), Some(q)) = (camera.project(&p), camera.project(&q)) {
@@ -254,26 +234,25 @@ fn draw_plane(picture: &mut Picture, camera: &Camera, plane: &Plane, cloud: &Poi
     };
     for k in 0..=4 {
         let t = f64::from(k) / 4.0;
-        let (a, b) = (
-            a_range.0 + t * (a_range.1 - a_range.0),
-            b_range.0 + t * (b_range.1 - b_range.0),
-        );
         let (width, color) = if k == 0 || k == 4 {
             (3, PLANE_GREEN)
         } else {
             (1, [120, 200, 140])
         };
-        segment(at(a, b_range.0), at(a, b_range.1), width, color);
-        segment(at(a_range.0, b), at(a_range.1, b), width, color);
+        segment(footprint.at(t, 0.0), footprint.at(t, 1.0), width, color);
+        segment(footprint.at(0.0, t), footprint.at(1.0, t), width, color);
     }
-    let centre = at((a_range.0 + a_range.1) / 2.0, (b_range.0 + b_range.1) / 2.0);
-    let length = 0.3 * (a_range.1 - a_range.0).max(b_range.1 - b_range.0);
+    let normal = plane.normal();
+    let side = footprint.at(1.0, 0.5) - footprint.at(0.0, 0.5);
+    let side = side.try_normalize(0.0).unwrap_or(Vector3::x());
+    let centre = footprint.at(0.5, 0.5);
+    let length = 0.3 * footprint.size();
     let tip = centre + normal * length;
     segment(centre, tip, 3, NORMAL_RED);
-    for side in [a_axis, -a_axis] {
+    for across in [side, -side] {
         segment(
             tip,
-            tip - normal * length * 0.2 + side * length * 0.1,
+            tip - normal * length * 0.2 + across * length * 0.1,
             3,
             NORMAL_RED,
         );
