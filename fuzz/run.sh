@@ -16,7 +16,7 @@ export RUSTC_BOOTSTRAP=1
 seeds=../../shared/data/ply-corpus
 for target in ply_header ply_binary ply_ascii; do
     mkdir -p "corpus/$target" "artifacts/$target"
-    if [ -d "$seeds" ] && [ "$target" = ply_header ]; then
+    if [ -d "$seeds" ]; then
         find "$seeds" -type f ! -name '*.json' -size -200k -exec cp -n {} "corpus/$target/" \;
     fi
     echo "=== $target for ${seconds}s"
