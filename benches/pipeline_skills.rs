@@ -7,26 +7,15 @@
 
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use vitreous::{OutlierRemoval, Plane, PlaneSegmentation, PointCloud, segmentation, synthetic};
+mod common;
 
-fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
-    let mut clouds: Vec<(String, PointCloud)> = sizes
-        .iter()
-        .map(|&n| (format!("{n}"), synthetic::tabletop_cans(n, 2)))
-        .collect();
-    if let Ok(path) = std::env::var("VITREOUS_BENCH_PLY") {
-        let cloud =
-            vitreous::io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY");
-        clouds.push((format!("file-{}", cloud.len()), cloud));
-    }
-    clouds
-}
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use vitreous::{OutlierRemoval, Plane, PlaneSegmentation, segmentation};
 
 fn segmentation(c: &mut Criterion) {
     let mut group = c.benchmark_group("segment_plane");
     group.sample_size(10);
-    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 2, false) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         let all = PlaneSegmentation::new(4.0).max_iterations(1000);
         group.bench_with_input(BenchmarkId::new("1000 hypotheses", &label), &cloud, |b, cloud| {
@@ -70,7 +59,7 @@ fn segmentation(c: &mut Criterion) {
 
 fn voxels(c: &mut Criterion) {
     let mut group = c.benchmark_group("voxel_downsample");
-    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 2, false) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.bench_with_input(BenchmarkId::new("voxel 5 mm", &label), &cloud, |b, cloud| {
             b.iter(|| cloud.voxel_downsample(black_box(5.0)).unwrap())
@@ -82,7 +71,7 @@ fn voxels(c: &mut Criterion) {
 fn outliers(c: &mut Criterion) {
     let mut group = c.benchmark_group("statistical_outliers");
     group.sample_size(10);
-    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 2, false) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         let params = OutlierRemoval::new(20, 2.0);
         group.bench_with_input(BenchmarkId::new("k 20", &label), &cloud, |b, cloud| {

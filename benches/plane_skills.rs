@@ -6,26 +6,11 @@
 
 use std::hint::black_box;
 
+mod common;
+
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::Point3;
-use vitreous::{Plane, PointCloud, synthetic};
-
-/// The clouds to run on: synthetic tabletops of each size, then the file.
-fn clouds(sizes: &[usize]) -> Vec<(String, PointCloud)> {
-    let mut clouds: Vec<(String, PointCloud)> = sizes
-        .iter()
-        .map(|&n| {
-            let (positions, _, _) = synthetic::tabletop_cans(n, 1).into_parts();
-            (format!("{n}"), PointCloud::new(positions))
-        })
-        .collect();
-    if let Ok(path) = std::env::var("VITREOUS_BENCH_PLY") {
-        let cloud =
-            vitreous::io::load_point_cloud(&path).expect("VITREOUS_BENCH_PLY must name a readable PLY");
-        clouds.push((format!("file-{}", cloud.len()), cloud));
-    }
-    clouds
-}
+use vitreous::{Plane, synthetic};
 
 /// The reference: a plain serial loop into a fresh buffer, as a C kernel would.
 fn reference_projection(positions: &[Point3<f32>], coefficients: [f64; 4]) -> Vec<Point3<f32>> {
@@ -57,7 +42,7 @@ fn projection(c: &mut Criterion) {
     let plane = Plane::from_coefficients(synthetic::TABLE_PLANE).unwrap();
     let coefficients = plane.coefficients();
     let mut group = c.benchmark_group("projection");
-    for (label, cloud) in clouds(&[100_000, 1_000_000, 10_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000, 10_000_000], 1, true) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.sample_size(if cloud.len() >= 10_000_000 { 10 } else { 50 });
         group.bench_with_input(
@@ -89,7 +74,7 @@ fn proximity_filter(c: &mut Criterion) {
     let plane = Plane::from_coefficients(synthetic::TABLE_PLANE).unwrap();
     let coefficients = plane.coefficients();
     let mut group = c.benchmark_group("plane_proximity_filter");
-    for (label, cloud) in clouds(&[100_000, 1_000_000, 10_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000, 10_000_000], 1, true) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.sample_size(if cloud.len() >= 10_000_000 { 10 } else { 50 });
         group.bench_with_input(
@@ -114,7 +99,7 @@ fn proximity_filter(c: &mut Criterion) {
 fn other_skills(c: &mut Criterion) {
     let plane = Plane::from_coefficients(synthetic::TABLE_PLANE).unwrap();
     let mut group = c.benchmark_group("plane_skills");
-    for (label, cloud) in clouds(&[100_000, 1_000_000]) {
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 1, true) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.bench_with_input(
             BenchmarkId::new("filter_by_plane_side", &label),
