@@ -93,20 +93,7 @@ where
     R: Send,
     F: Fn(&T) -> R + Sync + Send,
 {
-    #[cfg(feature = "rayon")]
-    {
-        let mut out = Vec::new();
-        items
-            .par_iter()
-            .with_min_len(CHUNK_LEN / 4)
-            .map(f)
-            .collect_into_vec(&mut out);
-        out
-    }
-    #[cfg(not(feature = "rayon"))]
-    {
-        items.iter().map(f).collect()
-    }
+    map_collect_enumerated(items, |_, item| f(item))
 }
 
 /// `items.map(f)` collected in order, unless `valid` fails for some item:
