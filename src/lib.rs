@@ -83,9 +83,10 @@
 //! - `serde`: `Serialize` and `Deserialize` for [`PointCloud`] and [`Plane`];
 //!   deserialising checks the same invariants as the constructors.
 
-#![forbid(unsafe_code)]
+#![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod block_map;
 mod centroid;
 mod cloud;
 mod error;
@@ -110,6 +111,7 @@ mod selection;
 #[cfg(feature = "serde")]
 mod serde_support;
 mod shards;
+mod simd;
 mod skills;
 pub mod synthetic;
 mod voxel;

@@ -5,8 +5,6 @@
 /// Points per work unit. Also the unit of the seeded noise streams.
 pub(crate) const CHUNK_LEN: usize = 1 << 16;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 #[cfg(feature = "rayon")]
 use rayon::prelude::*;
 
@@ -94,29 +92,6 @@ where
     F: Fn(&T) -> R + Sync + Send,
 {
     map_collect_enumerated(items, |_, item| f(item))
-}
-
-/// `items.map(f)` collected in order, unless `valid` fails for some item:
-/// then `Err` holds the lowest such index. One pass; the answer does not
-/// depend on which thread saw what first.
-pub(crate) fn map_collect_checked<T, R, V, F>(items: &[T], valid: V, f: F) -> Result<Vec<R>, usize>
-where
-    T: Sync,
-    R: Send,
-    V: Fn(&T) -> bool + Sync + Send,
-    F: Fn(&T) -> R + Sync + Send,
-{
-    let first_invalid = AtomicUsize::new(usize::MAX);
-    let out = map_collect_enumerated(items, |index, item| {
-        if !valid(item) {
-            first_invalid.fetch_min(index, Ordering::Relaxed);
-        }
-        f(item)
-    });
-    match first_invalid.into_inner() {
-        usize::MAX => Ok(out),
-        index => Err(index),
-    }
 }
 
 /// `items.enumerate().map(f)` collected into a vector, in order.

@@ -2,11 +2,13 @@
 
 use nalgebra::{Point3, Vector3};
 
+use crate::block_map::{self, ElementMap};
 use crate::cloud::{PointCloud, first_non_finite, is_finite, non_finite_error};
 use crate::error::Result;
 use crate::noise::WhiteNoise;
 use crate::parallel;
 use crate::plane::Plane;
+use crate::simd::is_non_finite;
 
 impl PointCloud {
     /// Every point moved to its closest point on `plane`, one-to-one and in
@@ -35,11 +37,8 @@ impl PointCloud {
         if noise.is_some() {
             return self.clone().into_projected_onto_plane(plane, noise);
         }
-        let projected = parallel::map_collect_checked(self.positions(), is_finite, |point| {
-            let [x, y, z] = plane.project_f32(point);
-            Point3::new(x as f32, y as f32, z as f32)
-        })
-        .map_err(|index| non_finite_error(self.positions(), index))?;
+        let projected = block_map::map_into_fresh(self.positions(), &Projection(*plane))
+            .map_err(|index| non_finite_error(self.positions(), index))?;
         let normals = self
             .normals()
             .map(|normals| vec![plane_normal_f32(plane); normals.len()]);
@@ -68,10 +67,16 @@ impl PointCloud {
         plane: &Plane,
         noise: Option<WhiteNoise>,
     ) -> Result<PointCloud> {
-        let results = parallel::map_chunks_mut(self.positions_mut(), |chunk_index, chunk| {
-            project_chunk(plane, noise, chunk_index, chunk)
-        });
-        first_non_finite(self.positions(), results)?;
+        match noise {
+            None => block_map::map_in_place(self.positions_mut(), &Projection(*plane))
+                .map_err(|index| non_finite_error(self.positions(), index))?,
+            Some(noise) => {
+                let results = parallel::map_chunks_mut(self.positions_mut(), |chunk_index, chunk| {
+                    project_chunk_with_noise(plane, noise, chunk_index, chunk)
+                });
+                first_non_finite(self.positions(), results)?;
+            }
+        }
         self.fill_normals(plane_normal_f32(plane));
         Ok(self)
     }
@@ -82,29 +87,47 @@ fn plane_normal_f32(plane: &Plane) -> Vector3<f32> {
     plane.normal().cast::<f32>()
 }
 
-/// Projects one work unit in place; `Err` holds the index of its first
-/// non-finite point (left unchanged, as is everything after it).
-fn project_chunk(
+/// Orthogonal projection onto a plane, as an [`ElementMap`] for the
+/// vectorised kernels: f64 arithmetic from the f32 input, rounded once.
+struct Projection(Plane);
+
+impl ElementMap for Projection {
+    type In = Point3<f32>;
+    type Out = Point3<f32>;
+
+    #[inline(always)]
+    fn map(&self, point: &Point3<f32>) -> Point3<f32> {
+        let [x, y, z] = self.0.project_f32(point);
+        Point3::new(x as f32, y as f32, z as f32)
+    }
+
+    #[inline(always)]
+    fn is_valid(&self, point: &Point3<f32>) -> bool {
+        !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
+    }
+}
+
+/// Projects one work unit in place and adds its noise stream; `Err` holds
+/// the index of its first non-finite point (left unchanged, as is everything
+/// after it).
+fn project_chunk_with_noise(
     plane: &Plane,
-    noise: Option<WhiteNoise>,
+    noise: WhiteNoise,
     chunk_index: usize,
     chunk: &mut [Point3<f32>],
 ) -> std::result::Result<(), usize> {
     let start = chunk_index * parallel::CHUNK_LEN;
-    let mut sampler = noise.map(|noise| noise.chunk_sampler(chunk_index));
+    let mut sampler = noise.chunk_sampler(chunk_index);
     for (offset, point) in chunk.iter_mut().enumerate() {
         if !is_finite(point) {
             return Err(start + offset);
         }
         let [x, y, z] = plane.project_f32(point);
-        *point = match sampler.as_mut() {
-            None => Point3::new(x as f32, y as f32, z as f32),
-            Some(sampler) => Point3::new(
-                (x + sampler.sample()) as f32,
-                (y + sampler.sample()) as f32,
-                (z + sampler.sample()) as f32,
-            ),
-        };
+        *point = Point3::new(
+            (x + sampler.sample()) as f32,
+            (y + sampler.sample()) as f32,
+            (z + sampler.sample()) as f32,
+        );
     }
     Ok(())
 }

@@ -57,6 +57,25 @@ proptest! {
     }
 
     #[test]
+    fn vectorised_kernels_give_the_scalar_formulas_bits(cloud in cloud(300, 1e5), coefficients in plane_coefficients(1e5)) {
+        let plane = Plane::from_coefficients(coefficients).unwrap();
+        let (n, d) = (plane.normal(), plane.coefficients()[3]);
+        let expected: Vec<Point3<f32>> = cloud
+            .positions()
+            .iter()
+            .map(|p| {
+                let p = p.cast::<f64>();
+                let t = n.x * p.x + n.y * p.y + n.z * p.z + d;
+                Point3::new((p.x - n.x * t) as f32, (p.y - n.y * t) as f32, (p.z - n.z * t) as f32)
+            })
+            .collect();
+        let fresh = cloud.project_onto_plane(&plane, None).unwrap();
+        let in_place = cloud.clone().into_projected_onto_plane(&plane, None).unwrap();
+        prop_assert_eq!(fresh.positions(), &expected[..]);
+        prop_assert_eq!(in_place.positions(), &expected[..]);
+    }
+
+    #[test]
     fn projecting_twice_changes_nothing_beyond_rounding(cloud in cloud(200, 1e4), coefficients in plane_coefficients(1e4)) {
         let plane = Plane::from_coefficients(coefficients).unwrap();
         let once = cloud.project_onto_plane(&plane, None).unwrap();

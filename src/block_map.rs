@@ -1,0 +1,219 @@
+//! Element-wise maps over large slices, run block by block in vectorised
+//! kernels ([`crate::simd`]), across rayon's pool in fixed chunks.
+//!
+//! [`map_into_fresh`] writes its results straight into the spare capacity of
+//! a new vector, so a 12 MB result is written once, with neither a zeroing
+//! pass nor a copy. That is the crate's only `unsafe`: one `set_len` after
+//! this module's own loops (never a caller's code) have written every slot.
+
+use std::mem::MaybeUninit;
+
+use crate::parallel::{self, CHUNK_LEN};
+use crate::simd::{self, Kernel};
+
+/// Items per vectorised block: a fixed trip count the compiler unrolls.
+const BLOCK_LEN: usize = 16;
+
+/// An element-wise map with a validity test, both cheap and branch-free so
+/// that a block of them vectorises. Implementations mark both methods
+/// `#[inline(always)]`.
+pub(crate) trait ElementMap: Sync {
+    /// The input element.
+    type In: Copy + Sync;
+    /// The output element.
+    type Out: Copy + Send;
+
+    /// The image of one element (any value for an invalid one).
+    fn map(&self, item: &Self::In) -> Self::Out;
+
+    /// Whether `item` is acceptable input.
+    fn is_valid(&self, item: &Self::In) -> bool;
+}
+
+/// `map` of every item, in order, in a new vector; or `Err` with the lowest
+/// index whose item is not valid. One pass over the input.
+pub(crate) fn map_into_fresh<M: ElementMap>(items: &[M::In], map: &M) -> Result<Vec<M::Out>, usize> {
+    let mut out: Vec<M::Out> = Vec::with_capacity(items.len());
+    let results = parallel::map_chunks_mut(&mut out.spare_capacity_mut()[..items.len()], |index, slots| {
+        let start = index * CHUNK_LEN;
+        let chunk = &items[start..start + slots.len()];
+        let all_valid = simd::dispatch(WriteChunk { map, chunk, slots });
+        first_invalid(map, start, chunk, all_valid)
+    });
+    // SAFETY: `map_chunks_mut` hands every chunk of the first `items.len()`
+    // spare slots to the closure above exactly once, and `WriteChunk::run`
+    // writes every slot of its chunk (whole blocks, then the tail) before it
+    // returns; a panic in between leaves the length at zero.
+    #[allow(unsafe_code)]
+    unsafe {
+        out.set_len(items.len());
+    }
+    results.into_iter().collect::<Result<(), usize>>()?;
+    Ok(out)
+}
+
+/// `map` of every item, written back in place; or `Err` with the lowest index
+/// whose item is not valid (the slice is then partly mapped).
+pub(crate) fn map_in_place<T, M>(items: &mut [T], map: &M) -> Result<(), usize>
+where
+    T: Copy + Send + Sync,
+    M: ElementMap<In = T, Out = T>,
+{
+    parallel::map_chunks_mut(items, |index, chunk| {
+        let all_valid = simd::dispatch(MapChunkInPlace {
+            map,
+            chunk: &mut *chunk,
+        });
+        first_invalid(map, index * CHUNK_LEN, chunk, all_valid)
+    })
+    .into_iter()
+    .collect()
+}
+
+/// `Ok` when the chunk was all valid, else the index of its first invalid
+/// item (found by a second look at this chunk only, on the error path).
+fn first_invalid<M: ElementMap>(
+    map: &M,
+    start: usize,
+    chunk: &[M::In],
+    all_valid: bool,
+) -> Result<(), usize> {
+    if all_valid {
+        return Ok(());
+    }
+    let offset = chunk.iter().position(|item| !map.is_valid(item));
+    Err(start + offset.expect("a chunk reported an invalid item"))
+}
+
+/// Writes `map` of `chunk` into `slots` (of the same length).
+struct WriteChunk<'a, M: ElementMap> {
+    map: &'a M,
+    chunk: &'a [M::In],
+    slots: &'a mut [MaybeUninit<M::Out>],
+}
+
+impl<M: ElementMap> Kernel for WriteChunk<'_, M> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn run(self) -> bool {
+        let (blocks, tail) = self.chunk.as_chunks::<BLOCK_LEN>();
+        let (slot_blocks, slot_tail) = self.slots.as_chunks_mut::<BLOCK_LEN>();
+        let mut all_valid = true;
+        for (block, slots) in blocks.iter().zip(slot_blocks) {
+            for (item, slot) in block.iter().zip(slots) {
+                all_valid &= self.map.is_valid(item);
+                slot.write(self.map.map(item));
+            }
+        }
+        for (item, slot) in tail.iter().zip(slot_tail) {
+            all_valid &= self.map.is_valid(item);
+            slot.write(self.map.map(item));
+        }
+        all_valid
+    }
+}
+
+/// Replaces every item of `chunk` by its image under `map`.
+struct MapChunkInPlace<'a, T, M> {
+    map: &'a M,
+    chunk: &'a mut [T],
+}
+
+impl<T: Copy, M: ElementMap<In = T, Out = T>> Kernel for MapChunkInPlace<'_, T, M> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn run(self) -> bool {
+        let mut all_valid = true;
+        let (blocks, tail) = self.chunk.as_chunks_mut::<BLOCK_LEN>();
+        for block in blocks {
+            for item in block {
+                all_valid &= self.map.is_valid(item);
+                *item = self.map.map(item);
+            }
+        }
+        for item in tail {
+            all_valid &= self.map.is_valid(item);
+            *item = self.map.map(item);
+        }
+        all_valid
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Doubles odd numbers; zero is invalid.
+    struct DoubleNonZero;
+
+    impl ElementMap for DoubleNonZero {
+        type In = u32;
+        type Out = u64;
+
+        #[inline(always)]
+        fn map(&self, item: &u32) -> u64 {
+            u64::from(*item) * 2
+        }
+
+        #[inline(always)]
+        fn is_valid(&self, item: &u32) -> bool {
+            *item != 0
+        }
+    }
+
+    #[test]
+    fn fresh_map_covers_every_chunk_block_and_tail() {
+        for len in [
+            0,
+            1,
+            BLOCK_LEN - 1,
+            BLOCK_LEN,
+            CHUNK_LEN + 3,
+            3 * CHUNK_LEN + BLOCK_LEN + 5,
+        ] {
+            let items: Vec<u32> = (1..=len as u32).collect();
+            let mapped = map_into_fresh(&items, &DoubleNonZero).unwrap();
+            assert_eq!(
+                mapped,
+                items.iter().map(|&v| u64::from(v) * 2).collect::<Vec<_>>()
+            );
+        }
+    }
+
+    #[test]
+    fn first_invalid_index_is_reported_whatever_its_chunk() {
+        let mut items: Vec<u32> = vec![1; 3 * CHUNK_LEN];
+        items[2 * CHUNK_LEN + 7] = 0;
+        items[CHUNK_LEN + 5] = 0;
+        assert_eq!(map_into_fresh(&items, &DoubleNonZero), Err(CHUNK_LEN + 5));
+    }
+
+    /// Squares, in place; zero is invalid.
+    struct Square;
+
+    impl ElementMap for Square {
+        type In = u64;
+        type Out = u64;
+
+        #[inline(always)]
+        fn map(&self, item: &u64) -> u64 {
+            item * item
+        }
+
+        #[inline(always)]
+        fn is_valid(&self, item: &u64) -> bool {
+            *item != 0
+        }
+    }
+
+    #[test]
+    fn in_place_map_covers_every_item_and_reports_the_first_invalid() {
+        let mut items: Vec<u64> = (1..=(CHUNK_LEN as u64 + 19)).collect();
+        map_in_place(&mut items, &Square).unwrap();
+        assert!(items.iter().zip(1..).all(|(&v, i)| v == i * i));
+        items[CHUNK_LEN + 2] = 0;
+        assert_eq!(map_in_place(&mut items, &Square), Err(CHUNK_LEN + 2));
+    }
+}
