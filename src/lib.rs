@@ -86,10 +86,10 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
-mod block_map;
 mod centroid;
 mod cloud;
 mod error;
+mod fill;
 #[cfg(any(feature = "render", feature = "rerun"))]
 mod footprint;
 mod interop;

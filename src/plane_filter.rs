@@ -1,9 +1,11 @@
 //! Filters that keep points by their position relative to a plane.
 
+use nalgebra::Point3;
+
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::plane::Plane;
-use crate::selection;
+use crate::selection::{self, PointTest};
 
 impl PointCloud {
     /// The points within `distance_threshold` of `plane` on either side
@@ -29,7 +31,7 @@ impl PointCloud {
     /// ```
     pub fn filter_by_plane_distance(&self, plane: &Plane, distance_threshold: f64) -> Result<PointCloud> {
         check_distance_threshold(distance_threshold)?;
-        selection::kept_cloud(self, |p| plane.signed_distance_f32(p).abs() <= distance_threshold)
+        selection::kept_cloud(self, &NearPlane::new(plane, distance_threshold))
     }
 
     /// The sorted indices [`PointCloud::filter_by_plane_distance`] keeps.
@@ -48,9 +50,7 @@ impl PointCloud {
     /// ```
     pub fn plane_distance_indices(&self, plane: &Plane, distance_threshold: f64) -> Result<Vec<usize>> {
         check_distance_threshold(distance_threshold)?;
-        selection::kept_indices(self.positions(), |p| {
-            plane.signed_distance_f32(p).abs() <= distance_threshold
-        })
+        selection::kept_indices(self.positions(), &NearPlane::new(plane, distance_threshold))
     }
 
     /// The points on one side of `plane`: with `keep_positive_side`, those with
@@ -71,7 +71,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn filter_by_plane_side(&self, plane: &Plane, keep_positive_side: bool) -> Result<PointCloud> {
-        selection::kept_cloud(self, |p| is_on_side(plane, p, keep_positive_side))
+        selection::kept_cloud(self, &PlaneSide::new(plane, keep_positive_side))
     }
 
     /// The sorted indices [`PointCloud::filter_by_plane_side`] keeps.
@@ -89,13 +89,53 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn plane_side_indices(&self, plane: &Plane, keep_positive_side: bool) -> Result<Vec<usize>> {
-        selection::kept_indices(self.positions(), |p| is_on_side(plane, p, keep_positive_side))
+        selection::kept_indices(self.positions(), &PlaneSide::new(plane, keep_positive_side))
     }
 }
 
-#[inline]
-fn is_on_side(plane: &Plane, point: &nalgebra::Point3<f32>, keep_positive_side: bool) -> bool {
-    (plane.signed_distance_f32(point) >= 0.0) == keep_positive_side
+/// Keeps the points within a distance of a plane (inclusive, either side).
+pub(crate) struct NearPlane {
+    plane: Plane,
+    distance_threshold: f64,
+}
+
+impl NearPlane {
+    /// The test `|n · p + d| <= distance_threshold`.
+    pub(crate) fn new(plane: &Plane, distance_threshold: f64) -> Self {
+        NearPlane {
+            plane: *plane,
+            distance_threshold,
+        }
+    }
+}
+
+impl PointTest for NearPlane {
+    #[inline(always)]
+    fn keep(&self, point: &Point3<f32>) -> bool {
+        self.plane.signed_distance_f32(point).abs() <= self.distance_threshold
+    }
+}
+
+/// Keeps the points on one side of a plane (the positive side includes it).
+struct PlaneSide {
+    plane: Plane,
+    keep_positive_side: bool,
+}
+
+impl PlaneSide {
+    fn new(plane: &Plane, keep_positive_side: bool) -> Self {
+        PlaneSide {
+            plane: *plane,
+            keep_positive_side,
+        }
+    }
+}
+
+impl PointTest for PlaneSide {
+    #[inline(always)]
+    fn keep(&self, point: &Point3<f32>) -> bool {
+        (self.plane.signed_distance_f32(point) >= 0.0) == self.keep_positive_side
+    }
 }
 
 /// Checks the SDK's `distance_threshold` parameter.

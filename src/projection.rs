@@ -2,9 +2,9 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::block_map::{self, ElementMap};
 use crate::cloud::{PointCloud, first_non_finite, is_finite, non_finite_error};
 use crate::error::Result;
+use crate::fill::{self, ElementMap};
 use crate::noise::WhiteNoise;
 use crate::parallel;
 use crate::plane::Plane;
@@ -37,7 +37,7 @@ impl PointCloud {
         if noise.is_some() {
             return self.clone().into_projected_onto_plane(plane, noise);
         }
-        let projected = block_map::map_into_fresh(self.positions(), &Projection(*plane))
+        let projected = fill::map_into_fresh(self.positions(), &Projection(*plane))
             .map_err(|index| non_finite_error(self.positions(), index))?;
         let normals = self
             .normals()
@@ -68,7 +68,7 @@ impl PointCloud {
         noise: Option<WhiteNoise>,
     ) -> Result<PointCloud> {
         match noise {
-            None => block_map::map_in_place(self.positions_mut(), &Projection(*plane))
+            None => fill::map_in_place(self.positions_mut(), &Projection(*plane))
                 .map_err(|index| non_finite_error(self.positions(), index))?,
             Some(noise) => {
                 let results = parallel::map_chunks_mut(self.positions_mut(), |chunk_index, chunk| {

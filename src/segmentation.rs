@@ -10,7 +10,7 @@ use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::parallel;
 use crate::plane::Plane;
-use crate::plane_filter::check_distance_threshold;
+use crate::plane_filter::{NearPlane, check_distance_threshold};
 use crate::plane_fit::{fit_plane, plane_through};
 use crate::selection;
 
@@ -260,23 +260,18 @@ impl PointCloud {
         if ranked.is_empty() {
             // Samples with a non-finite point are skipped like degenerate
             // ones; tell the caller which it was.
-            selection::kept_count(positions, |_| false)?;
+            selection::check_finite(positions)?;
             return Err(Error::NoPlaneFound { iterations: drawn });
         }
         let mut best: Option<(usize, Plane)> = None;
         for (_, _, plane) in &ranked {
-            let count =
-                selection::kept_count(positions, |p| plane.signed_distance_f32(p).abs() <= threshold)?;
+            let count = selection::kept_count(positions, &NearPlane::new(plane, threshold))?;
             if best.is_none_or(|(most, _)| count > most) {
                 best = Some((count, *plane));
             }
         }
         let (_, hypothesis) = best.expect("ranked is not empty");
-        let near = |plane: Plane| {
-            selection::kept_indices(positions, move |p| {
-                plane.signed_distance_f32(p).abs() <= threshold
-            })
-        };
+        let near = |plane: Plane| selection::kept_indices(positions, &NearPlane::new(&plane, threshold));
         let hypothesis_inliers = near(hypothesis)?;
         let (plane, inliers) = match fit_plane(positions, &hypothesis_inliers) {
             Some(refit) => (refit, near(refit)?),

@@ -1,10 +1,12 @@
-//! Element-wise maps over large slices, run block by block in vectorised
-//! kernels ([`crate::simd`]), across rayon's pool in fixed chunks.
+//! Large outputs filled in parallel: element-wise maps run block by block in
+//! vectorised kernels ([`crate::simd`]) across rayon's pool in fixed chunks,
+//! and vectors assembled from pieces of known length.
 //!
-//! [`map_into_fresh`] writes its results straight into the spare capacity of
-//! a new vector, so a 12 MB result is written once, with neither a zeroing
-//! pass nor a copy. That is the crate's only `unsafe`: one `set_len` after
-//! this module's own loops (never a caller's code) have written every slot.
+//! Both write straight into the spare capacity of a new vector, so a 12 MB
+//! result is written once, with neither a zeroing pass nor a copy. That is
+//! the crate's only `unsafe`: a `set_len` once every slot is known written,
+//! by this module's own loops ([`map_into_fresh`]) or through [`Piece`],
+//! whose only way in is a checked, in-order copy ([`fill_pieces`]).
 
 use std::mem::MaybeUninit;
 
@@ -50,6 +52,60 @@ pub(crate) fn map_into_fresh<M: ElementMap>(items: &[M::In], map: &M) -> Result<
     }
     results.into_iter().collect::<Result<(), usize>>()?;
     Ok(out)
+}
+
+/// A vector of `piece_lens.iter().sum()` values, made of consecutive pieces:
+/// `fill(k, piece)` fills piece `k` (of `piece_lens[k]` slots), in parallel.
+///
+/// # Panics
+/// When some `fill` leaves its piece short: a bug in the caller, never a
+/// property of the input.
+pub(crate) fn fill_pieces<T, F>(piece_lens: &[usize], fill: F) -> Vec<T>
+where
+    T: Copy + Send,
+    F: Fn(usize, &mut Piece<'_, T>) + Sync + Send,
+{
+    let total = piece_lens.iter().sum();
+    let mut out: Vec<T> = Vec::with_capacity(total);
+    let mut rest = &mut out.spare_capacity_mut()[..total];
+    let mut pieces = Vec::with_capacity(piece_lens.len());
+    for &len in piece_lens {
+        let (slots, after) = rest.split_at_mut(len);
+        pieces.push(Piece { slots, filled: 0 });
+        rest = after;
+    }
+    let full = parallel::map_parts(pieces, |index, mut piece| {
+        fill(index, &mut piece);
+        piece.filled == piece.slots.len()
+    });
+    assert!(full.iter().all(|&full| full), "a piece was left short");
+    // SAFETY: the pieces tile the first `total` spare slots, each piece was
+    // filled to its end, and `Piece::extend_from_slice` (its only write)
+    // initialises the slots it counts, in order from the start.
+    #[allow(unsafe_code)]
+    unsafe {
+        out.set_len(total);
+    }
+    out
+}
+
+/// Uninitialised slots of a vector being filled by [`fill_pieces`], written
+/// in order from the start.
+pub(crate) struct Piece<'a, T> {
+    slots: &'a mut [MaybeUninit<T>],
+    filled: usize,
+}
+
+impl<T: Copy> Piece<'_, T> {
+    /// Appends `values` after those already written.
+    ///
+    /// # Panics
+    /// When they do not fit.
+    pub(crate) fn extend_from_slice(&mut self, values: &[T]) {
+        let end = self.filled + values.len();
+        self.slots[self.filled..end].write_copy_of_slice(values);
+        self.filled = end;
+    }
 }
 
 /// `map` of every item, written back in place; or `Err` with the lowest index
@@ -188,6 +244,32 @@ mod tests {
         items[2 * CHUNK_LEN + 7] = 0;
         items[CHUNK_LEN + 5] = 0;
         assert_eq!(map_into_fresh(&items, &DoubleNonZero), Err(CHUNK_LEN + 5));
+    }
+
+    #[test]
+    fn pieces_are_joined_in_order() {
+        let lens = [3, 0, CHUNK_LEN, 1];
+        let joined = fill_pieces(&lens, |index, piece| {
+            for _ in 0..lens[index] {
+                piece.extend_from_slice(&[index]);
+            }
+        });
+        let expected: Vec<usize> = lens.iter().enumerate().flat_map(|(i, &n)| vec![i; n]).collect();
+        assert_eq!(joined, expected);
+    }
+
+    #[test]
+    #[should_panic(expected = "a piece was left short")]
+    fn a_short_piece_is_a_panic_not_uninitialised_memory() {
+        fill_pieces::<u8, _>(&[2, 2], |index, piece| {
+            piece.extend_from_slice(&[0; 2][..index + 1])
+        });
+    }
+
+    #[test]
+    #[should_panic]
+    fn an_overfull_piece_is_a_panic() {
+        fill_pieces::<u8, _>(&[1], |_, piece| piece.extend_from_slice(&[0; 2]));
     }
 
     /// Squares, in place; zero is invalid.
