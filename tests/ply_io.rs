@@ -275,3 +275,50 @@ fn large_ascii_files_parse_across_work_units_identically() {
     assert_eq!(one, cloud);
     assert_eq!(two, cloud);
 }
+
+/// How one row of an ascii payload is spelled: leading and trailing blanks,
+/// separators, line end, and blank lines after it.
+fn row_spelling() -> impl Strategy<Value = (String, String, String, &'static str, String)> {
+    let blanks = || prop::collection::vec(prop::sample::select(vec![' ', '\t', '\x0c']), 0..3);
+    let separator = prop::collection::vec(prop::sample::select(vec![' ', '\t', '\x0b', '\x0c']), 1..3);
+    let blank_lines = prop::collection::vec(
+        prop::sample::select(vec!["\n", "\r\n", "\r", " \n", "\t\r\n"]),
+        0..2,
+    );
+    (
+        blanks().prop_map(String::from_iter),
+        separator.prop_map(String::from_iter),
+        blanks().prop_map(String::from_iter),
+        prop::sample::select(vec!["\n", "\r\n", "\r"]),
+        blank_lines.prop_map(|lines| lines.concat()),
+    )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The fast row parser and the general one read the same rows, whatever
+    /// the blanks, separators and line ends around them.
+    #[test]
+    fn ascii_rows_read_the_same_however_they_are_spaced(
+        rows in prop::collection::vec((any::<[i16; 3]>(), any::<u8>(), row_spelling()), 1..60),
+    ) {
+        let mut text = format!(
+            "ply\nformat ascii 1.0\nelement vertex {}\nproperty float x\nproperty double y\n\
+             property int z\nproperty uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
+            rows.len()
+        );
+        let mut expected = Vec::new();
+        for ([x, y, z], red, (lead, separator, trail, end, blank_lines)) in &rows {
+            let (x, y) = (f32::from(*x) / 8.0, f64::from(*y) / 4.0);
+            let values = [x.to_string(), y.to_string(), z.to_string(), red.to_string(), "7".into(), "255".into()];
+            text += &format!("{lead}{}{trail}{end}{blank_lines}", values.join(separator));
+            expected.push((Point3::new(x, y as f32, f32::from(*z)), [*red, 7, 255]));
+        }
+        let cloud = io::parse_point_cloud(text.as_bytes(), &RAW).unwrap();
+        let positions: Vec<_> = expected.iter().map(|(p, _)| *p).collect();
+        let colors: Vec<_> = expected.iter().map(|(_, c)| *c).collect();
+        prop_assert_eq!(cloud.positions(), &positions[..]);
+        prop_assert_eq!(cloud.colors(), Some(&colors[..]));
+    }
+}

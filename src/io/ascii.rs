@@ -124,31 +124,74 @@ fn parse_rows(
         })
         .collect();
     for row in 0..slots.len() {
-        let line = lines.next_row().expect("the rows were counted by the same scan");
-        let parsed = scalars
+        let fast = scalars
             .as_deref()
-            .is_some_and(|scalars| parse_scalar_row(line, scalars, &mut values));
-        if !parsed {
-            // Lists, or a bad row: the general parser reads it or says what is wrong.
-            parse_row(line, element, first_row + row, Some(&mut values))?;
+            .and_then(|scalars| parse_scalar_row(lines.bytes, lines.offset, scalars, &mut values));
+        match fast {
+            Some(next) => lines.offset = next,
+            None => {
+                // Lists, blank lines, or a bad row: the general parser reads
+                // it or says what is wrong.
+                let line = lines.next_row().expect("the rows were counted by the same scan");
+                parse_row(line, element, first_row + row, Some(&mut values))?;
+            }
         }
         layout.store(slots, row, |index| values[index]);
     }
     Ok(())
 }
 
-/// The fast path for rows of scalars only: whether `line` holds exactly one
-/// valid value of each type in `scalars`, parsed into `values`.
+/// The fast path for rows of scalars only: when the row at `offset` starts
+/// right there and holds exactly one valid value of each type in `scalars`,
+/// parses them into `values` and gives the offset after its line end. Each
+/// value is parsed where it starts and must end at a separator, so the row
+/// is read once, neither searched for its end nor split into tokens first.
+/// `None` (blank lines, leading blanks, lists, anything odd) sends the row
+/// to the general parser, which reads the same rows.
 #[inline]
-fn parse_scalar_row(line: &[u8], scalars: &[Scalar], values: &mut [f64]) -> bool {
-    let mut tokens = Tokens { line, position: 0 };
-    for (slot, scalar) in values.iter_mut().zip(scalars) {
-        match tokens.next().and_then(|token| scalar.parse(token)) {
-            Some(value) => *slot = value,
-            None => return false,
-        }
+fn parse_scalar_row(bytes: &[u8], offset: usize, scalars: &[Scalar], values: &mut [f64]) -> Option<usize> {
+    let rest = &bytes[offset..];
+    if rest
+        .first()
+        .is_none_or(|&b| is_separator(b) || b == b'\n' || b == b'\r')
+    {
+        return None;
     }
-    tokens.next().is_none()
+    let mut position = 0;
+    for (index, (slot, scalar)) in values.iter_mut().zip(scalars).enumerate() {
+        if index > 0 {
+            if !rest.get(position).is_some_and(|&b| is_separator(b)) {
+                return None;
+            }
+            position = skip_separators(rest, position);
+        }
+        let (value, used) = scalar.parse_prefix(&rest[position..])?;
+        *slot = value;
+        position += used;
+    }
+    position = skip_separators(rest, position);
+    let used = match (rest.get(position), rest.get(position + 1)) {
+        (None, _) => position,
+        (Some(b'\r'), Some(b'\n')) => position + 2,
+        (Some(b'\n' | b'\r'), _) => position + 1,
+        _ => return None,
+    };
+    Some(offset + used)
+}
+
+/// Whether `b` separates values on a line.
+#[inline]
+fn is_separator(b: u8) -> bool {
+    matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c')
+}
+
+/// The first position at or after `position` that is not a separator.
+#[inline]
+fn skip_separators(line: &[u8], mut position: usize) -> usize {
+    while line.get(position).is_some_and(|&b| is_separator(b)) {
+        position += 1;
+    }
+    position
 }
 
 /// Checks one row's shape; with `values`, also parses every scalar into
@@ -222,7 +265,6 @@ impl<'a> Iterator for Tokens<'a> {
 
     #[inline]
     fn next(&mut self) -> Option<&'a [u8]> {
-        let is_separator = |b: u8| matches!(b, b' ' | b'\t' | b'\x0b' | b'\x0c');
         let line = self.line;
         let mut start = self.position;
         while start < line.len() && is_separator(line[start]) {

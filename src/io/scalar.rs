@@ -93,10 +93,20 @@ impl Scalar {
     /// `nan`, `inf` or `-inf`. Float tokens are rounded to the declared type
     /// once, straight from the decimal text.
     pub(crate) fn parse(self, token: &[u8]) -> Option<f64> {
+        self.parse_prefix(token)
+            .filter(|&(_, used)| used == token.len())
+            .map(|(value, _)| value)
+    }
+
+    /// Parses the longest prefix of `text` that is a value of this type (as
+    /// [`Scalar::parse`] reads a whole token): the value and the bytes used,
+    /// or `None` when no prefix is a value or an integer is out of range.
+    #[inline]
+    pub(crate) fn parse_prefix(self, text: &[u8]) -> Option<(f64, usize)> {
         let integer = |low: i64, high: i64| {
-            parse_integer(token)
-                .filter(|v| (low..=high).contains(v))
-                .map(|v| v as f64)
+            parse_integer_prefix(text)
+                .filter(|(v, _)| (low..=high).contains(v))
+                .map(|(v, used)| (v as f64, used))
         };
         match self {
             Scalar::I8 => integer(i8::MIN.into(), i8::MAX.into()),
@@ -105,31 +115,33 @@ impl Scalar {
             Scalar::U16 => integer(0, u16::MAX.into()),
             Scalar::I32 => integer(i32::MIN.into(), i32::MAX.into()),
             Scalar::U32 => integer(0, u32::MAX.into()),
-            Scalar::F32 => fast_float2::parse::<f32, _>(token).ok().map(f64::from),
-            Scalar::F64 => fast_float2::parse::<f64, _>(token).ok(),
+            Scalar::F32 => fast_float2::parse_partial::<f32, _>(text)
+                .ok()
+                .map(|(v, used)| (f64::from(v), used)),
+            Scalar::F64 => fast_float2::parse_partial::<f64, _>(text).ok(),
         }
     }
 }
 
-/// A decimal integer with an optional sign, or `None` when it is not one or
-/// does not fit an `i64`.
-fn parse_integer(token: &[u8]) -> Option<i64> {
-    let (negative, digits) = match token.split_first()? {
-        (b'-', rest) => (true, rest),
-        (b'+', rest) => (false, rest),
-        _ => (false, token),
+/// The decimal integer (optional sign, then digits) at the start of `text`
+/// and the bytes it takes, or `None` when there is none or it does not fit
+/// an `i64`.
+#[inline]
+fn parse_integer_prefix(text: &[u8]) -> Option<(i64, usize)> {
+    let (negative, start) = match text.first()? {
+        b'-' => (true, 1),
+        b'+' => (false, 1),
+        _ => (false, 0),
     };
-    if digits.is_empty() {
+    let digits = text[start..].iter().take_while(|b| b.is_ascii_digit()).count();
+    if digits == 0 {
         return None;
     }
     let mut value: i64 = 0;
-    for &digit in digits {
-        if !digit.is_ascii_digit() {
-            return None;
-        }
+    for &digit in &text[start..start + digits] {
         value = value.checked_mul(10)?.checked_add(i64::from(digit - b'0'))?;
     }
-    Some(if negative { -value } else { value })
+    Some((if negative { -value } else { value }, start + digits))
 }
 
 #[cfg(test)]
@@ -158,5 +170,15 @@ mod tests {
         assert_eq!(Scalar::I32.parse(b"99999999999999999999"), None);
         assert_eq!(Scalar::F32.parse(b"1e5x"), None);
         assert_eq!(Scalar::F32.parse(b"0.1"), Some(f64::from(0.1f32)));
+    }
+
+    #[test]
+    fn prefixes_stop_where_the_value_does() {
+        assert_eq!(Scalar::U8.parse_prefix(b"17 3"), Some((17.0, 2)));
+        assert_eq!(Scalar::I16.parse_prefix(b"-5x"), Some((-5.0, 2)));
+        assert_eq!(Scalar::U8.parse_prefix(b"256 "), None);
+        assert_eq!(Scalar::F32.parse_prefix(b"1.5e3\t"), Some((1500.0, 5)));
+        assert_eq!(Scalar::F64.parse_prefix(b"1e"), Some((1.0, 1)));
+        assert_eq!(Scalar::F64.parse_prefix(b" 1"), None);
     }
 }
