@@ -122,10 +122,15 @@ where
     }
 }
 
-/// Sorts `items` (whose order is total, so the result is unique).
-pub(crate) fn sort_unstable<T: Ord + Send>(items: &mut [T]) {
+/// Sorts `items` by `key`, which no two items share (so the result is unique).
+pub(crate) fn sort_unstable_by_key<T, K, F>(items: &mut [T], key: F)
+where
+    T: Send,
+    K: Ord,
+    F: Fn(&T) -> K + Sync,
+{
     #[cfg(feature = "rayon")]
-    items.par_sort_unstable();
+    items.par_sort_unstable_by_key(key);
     #[cfg(not(feature = "rayon"))]
-    items.sort_unstable();
+    items.sort_unstable_by_key(key);
 }

@@ -1,12 +1,10 @@
-//! Hash sharding of point indices: the indices of the points that take part
-//! are scattered, in parallel, into [`SHARDS`] shards by a 128-bit key's
-//! hash, each shard holding its indices in increasing order. Work per shard
+//! Hash sharding of points: a record of each point that takes part is
+//! scattered, in parallel, into [`SHARDS`] shards by a 128-bit key's hash,
+//! each shard holding its records in point order. Work per shard
 //! (deduplication, voxel accumulation) then runs in parallel on small,
 //! cache-resident hash tables, and gives the same answer for any thread count.
 
 use std::hash::BuildHasher;
-
-use nalgebra::Point3;
 
 use crate::parallel;
 
@@ -22,51 +20,54 @@ pub(crate) fn table_hasher() -> foldhash::fast::FixedState {
     foldhash::fast::FixedState::with_seed(0x5eed)
 }
 
-/// Point indices grouped by shard, each work unit's lists kept apart so that
-/// no pass has to join them.
-pub(crate) struct Shards {
-    /// `units[u][s]`: the indices of work unit `u` that fall in shard `s`.
-    units: Vec<Vec<Vec<u32>>>,
+/// Records of items grouped by shard, each work unit's lists kept apart so
+/// that no pass has to join them. A record carries what the work per shard
+/// needs (an index, a key, a position), so that work reads its shard in
+/// order instead of gathering from the whole cloud.
+pub(crate) struct Shards<R> {
+    /// `units[u][s]`: the records of work unit `u` that fall in shard `s`.
+    units: Vec<Vec<Vec<R>>>,
 }
 
-impl Shards {
-    /// Scatters the points for which `key` gives `Some` by that key.
-    pub(crate) fn scatter<K>(positions: &[Point3<f32>], key: K) -> Shards
+impl<R: Copy + Send + Sync> Shards<R> {
+    /// Scatters `record(index, item)` of the items for which it gives
+    /// `Some((key, record))`, by the key's hash.
+    pub(crate) fn scatter<T, F>(items: &[T], record: F) -> Self
     where
-        K: Fn(&Point3<f32>) -> Option<u128> + Sync + Send,
+        T: Sync,
+        F: Fn(usize, &T) -> Option<(u128, R)> + Sync + Send,
     {
         let hasher = foldhash::fast::FixedState::default();
-        let shard_of = |key: u128| (hasher.hash_one(key) >> (64 - SHARD_BITS)) as usize;
-        let units = parallel::map_chunks(positions, |chunk_index, chunk| {
+        let shard_of = |key: u128| (hasher.hash_one(key) >> (64 - SHARD_BITS)) as u8;
+        let units = parallel::map_chunks(items, |chunk_index, chunk| {
             let start = chunk_index * parallel::CHUNK_LEN;
             let mut histogram = vec![0usize; SHARDS];
-            let keyed: Vec<(u32, usize)> = chunk
+            let keyed: Vec<Option<(R, u8)>> = chunk
                 .iter()
                 .enumerate()
-                .filter_map(|(offset, point)| {
-                    let shard = shard_of(key(point)?);
-                    histogram[shard] += 1;
-                    Some(((start + offset) as u32, shard))
+                .map(|(offset, item)| {
+                    let (key, record) = record(start + offset, item)?;
+                    let shard = shard_of(key);
+                    histogram[usize::from(shard)] += 1;
+                    Some((record, shard))
                 })
                 .collect();
-            let mut lists: Vec<Vec<u32>> = histogram.iter().map(|&n| Vec::with_capacity(n)).collect();
-            for (index, shard) in keyed {
-                lists[shard].push(index);
+            let mut lists: Vec<Vec<R>> = histogram.iter().map(|&n| Vec::with_capacity(n)).collect();
+            for (record, shard) in keyed.into_iter().flatten() {
+                lists[usize::from(shard)].push(record);
             }
             lists
         });
         Shards { units }
     }
 
-    /// Number of indices in shard `shard`.
+    /// Number of records in shard `shard`.
     pub(crate) fn len(&self, shard: usize) -> usize {
         self.units.iter().map(|lists| lists[shard].len()).sum()
     }
 
-    /// The indices of shard `shard`, in increasing order.
-    pub(crate) fn indices(&self, shard: usize) -> impl Iterator<Item = usize> + '_ {
-        self.units
-            .iter()
-            .flat_map(move |lists| lists[shard].iter().map(|&i| i as usize))
+    /// The records of shard `shard`, in the order of their items.
+    pub(crate) fn records(&self, shard: usize) -> impl Iterator<Item = &R> + '_ {
+        self.units.iter().flat_map(move |lists| lists[shard].iter())
     }
 }

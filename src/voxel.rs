@@ -1,16 +1,22 @@
 //! Voxel-grid downsampling: one point per occupied voxel, at the centroid of
-//! its points: (voxel, point) keys sorted in parallel, each voxel's run of
-//! points summed in f64.
+//! its points. Points are scattered to the crate's hash shards by voxel;
+//! each shard sums its voxels in f64 in a small cache-resident table,
+//! visiting its points in input order, so every sum is added in input order
+//! whatever the thread count.
+
+use std::collections::HashMap;
 
 use nalgebra::{Point3, Vector3};
 
 use crate::cloud::{PointCloud, first_non_finite, is_finite};
 use crate::error::{Error, Result};
+use crate::fill::{self, ElementMap};
 use crate::parallel;
+use crate::shards::{SHARDS, Shards, table_hasher};
 
-/// Bits of a voxel index per axis: a sort key packs three above a 32-bit
-/// point index, so a grid may span 2^32 (about 4.3e9) voxels along each
-/// axis, 2^96 in all (PCL's 32-bit grid holds 2^31 in all).
+/// Bits of a voxel index per axis: a voxel key packs three, so a grid may
+/// span 2^32 (about 4.3e9) voxels along each axis, 2^96 in all (PCL's
+/// 32-bit grid holds 2^31 in all).
 const INDEX_BITS: u32 = 32;
 
 /// One occupied voxel's running sums.
@@ -21,6 +27,19 @@ struct Voxel {
     position: Vector3<f64>,
     normal: Vector3<f64>,
     color: [u32; 3],
+}
+
+impl Voxel {
+    /// No points yet; the first will be the one at `first`.
+    fn starting_at(first: usize) -> Self {
+        Voxel {
+            first,
+            count: 0,
+            position: Vector3::zeros(),
+            normal: Vector3::zeros(),
+            color: [0; 3],
+        }
+    }
 }
 
 impl PointCloud {
@@ -83,91 +102,37 @@ impl PointCloud {
                 ),
             ));
         }
-        // Non-negative, so truncation is the floor.
-        let cell =
-            |p: &Point3<f32>| [0, 1, 2].map(|axis| ((f64::from(p[axis]) - origin[axis]) / voxel_size) as u64);
-        let dims = [0, 1, 2].map(|axis| ((corner[axis] - origin[axis]) / voxel_size) as u64 + 1);
-        let mut voxels = match dims[0]
-            .checked_mul(dims[1])
-            .and_then(|xy| xy.checked_mul(dims[2]))
-        {
-            // The common case: the voxel's linear index and the point index share a u64.
-            Some(cells) if cells <= u64::from(u32::MAX) => {
-                let keys = parallel::map_collect_enumerated(positions, |index, p| {
-                    let [x, y, z] = cell(p);
-                    (x + dims[0] * (y + dims[1] * z)) << 32 | index as u64
+        let grid = Grid { origin, voxel_size };
+        let cells = fill::map_into_fresh(positions, &grid).expect("every position is finite");
+        let colors = self.colors();
+        let shards = Shards::scatter(&cells, |index, &cell| {
+            let color = colors.map_or([0; 3], |colors| colors[index]);
+            Some((cell_key(cell), (index as u32, cell, positions[index], color)))
+        });
+        let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
+            let mut slots = HashMap::with_capacity_and_hasher(shards.len(shard) / 4, table_hasher());
+            let mut voxels: Vec<Voxel> = Vec::new();
+            for &(index, cell, position, color) in shards.records(shard) {
+                let index = index as usize;
+                let slot = *slots.entry(cell_key(cell)).or_insert_with(|| {
+                    voxels.push(Voxel::starting_at(index));
+                    voxels.len() - 1
                 });
-                self.sum_voxels(keys, |key| key >> 32, |key| key as u32 as usize)
-            }
-            _ => {
-                let keys = parallel::map_collect_enumerated(positions, |index, p| {
-                    let [x, y, z] = cell(p).map(u128::from);
-                    x << 96 | y << 64 | z << 32 | index as u128
-                });
-                self.sum_voxels(keys, |key| key >> 32, |key| key as u32 as usize)
-            }
-        };
-        voxels.sort_unstable_by_key(|voxel| voxel.first);
-        Ok(self.voxel_centroids(&voxels))
-    }
-
-    /// Sorts `keys` (voxel above point index) and sums each voxel's run, in
-    /// parallel pieces that end where a voxel ends.
-    fn sum_voxels<K, V, I>(&self, mut keys: Vec<K>, voxel_of: V, index_of: I) -> Vec<Voxel>
-    where
-        K: Ord + Copy + Send + Sync,
-        V: Fn(K) -> K + Sync + Send,
-        I: Fn(K) -> usize + Sync + Send,
-    {
-        parallel::sort_unstable(&mut keys);
-        let mut pieces = Vec::new();
-        let mut start = 0;
-        while start < keys.len() {
-            let mut end = (start + parallel::CHUNK_LEN).min(keys.len());
-            let voxel = voxel_of(keys[end - 1]);
-            end += keys[end..].partition_point(|&k| voxel_of(k) == voxel);
-            pieces.push((start, end));
-            start = end;
-        }
-        parallel::map_parts(pieces, |_, (start, end)| {
-            let mut voxels = Vec::new();
-            let mut run_start = start;
-            while run_start < end {
-                let voxel = voxel_of(keys[run_start]);
-                let run_end = run_start + keys[run_start..end].partition_point(|&k| voxel_of(k) == voxel);
-                voxels.push(self.accumulate(keys[run_start..run_end].iter().map(|&k| index_of(k))));
-                run_start = run_end;
-            }
-            voxels
-        })
-        .into_iter()
-        .flatten()
-        .collect()
-    }
-
-    /// The sums of one voxel's points (`indices`, ascending).
-    fn accumulate(&self, indices: impl Iterator<Item = usize>) -> Voxel {
-        let mut voxel = Voxel {
-            first: usize::MAX,
-            count: 0,
-            position: Vector3::zeros(),
-            normal: Vector3::zeros(),
-            color: [0; 3],
-        };
-        for index in indices {
-            voxel.first = voxel.first.min(index);
-            voxel.count += 1;
-            voxel.position += self.positions()[index].coords.cast::<f64>();
-            if let Some(normals) = self.normals() {
-                voxel.normal += normals[index].cast::<f64>();
-            }
-            if let Some(colors) = self.colors() {
-                for (sum, channel) in voxel.color.iter_mut().zip(colors[index]) {
+                let voxel = &mut voxels[slot];
+                voxel.count += 1;
+                voxel.position += position.coords.cast::<f64>();
+                if let Some(normals) = self.normals() {
+                    voxel.normal += normals[index].cast::<f64>();
+                }
+                for (sum, channel) in voxel.color.iter_mut().zip(color) {
                     *sum += u32::from(channel);
                 }
             }
-        }
-        voxel
+            voxels
+        });
+        let mut voxels: Vec<Voxel> = per_shard.into_iter().flatten().collect();
+        parallel::sort_unstable_by_key(&mut voxels, |voxel| voxel.first);
+        Ok(self.voxel_centroids(&voxels))
     }
 
     /// The cloud of voxel centroids, with the attributes this cloud has.
@@ -188,6 +153,35 @@ impl PointCloud {
         });
         PointCloud::from_parts(positions, normals, colors).expect("one attribute per voxel")
     }
+}
+
+/// The voxel grid: cubes of edge `voxel_size` from the `origin` corner.
+struct Grid {
+    origin: [f64; 3],
+    voxel_size: f64,
+}
+
+impl ElementMap for Grid {
+    type In = Point3<f32>;
+    type Out = [u32; 3];
+
+    /// The voxel of a point at or beyond `origin` whose voxel index fits a
+    /// `u32` (both checked by the caller), so truncation is the floor.
+    #[inline(always)]
+    fn map(&self, point: &Point3<f32>) -> [u32; 3] {
+        [0, 1, 2].map(|axis| ((f64::from(point[axis]) - self.origin[axis]) / self.voxel_size) as u32)
+    }
+
+    #[inline(always)]
+    fn is_valid(&self, _point: &Point3<f32>) -> bool {
+        true
+    }
+}
+
+/// A voxel's three indices as one hash key.
+#[inline]
+fn cell_key([x, y, z]: [u32; 3]) -> u128 {
+    u128::from(x) << 64 | u128::from(y) << 32 | u128::from(z)
 }
 
 /// The per-axis minimum and maximum of the positions, in f64.

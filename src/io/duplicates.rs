@@ -16,12 +16,15 @@ pub(crate) fn duplicate_indices<C>(positions: &[Point3<f32>], considered: C) -> 
 where
     C: Fn(&Point3<f32>) -> bool + Sync + Send,
 {
-    let shards = Shards::scatter(positions, |p| considered(p).then(|| key(p)));
+    let shards = Shards::scatter(positions, |index, p| {
+        considered(p).then(|| (key(p), (index as u32, key(p))))
+    });
     let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
         let mut seen = HashSet::with_capacity_and_hasher(shards.len(shard), table_hasher());
         shards
-            .indices(shard)
-            .filter(|&index| !seen.insert(key(&positions[index])))
+            .records(shard)
+            .filter(|(_, key)| !seen.insert(*key))
+            .map(|&(index, _)| index as usize)
             .collect::<Vec<usize>>()
     });
     let mut duplicates: Vec<usize> = per_shard.into_iter().flatten().collect();
