@@ -1,6 +1,7 @@
 //! Statistical outlier removal: the mean distance of every point to its k
-//! nearest other points, by a `kiddo` k-d tree, against the global mean plus
-//! a multiple of the standard deviation of those means.
+//! nearest other points, by a `kiddo` k-d tree queried in Morton order,
+//! against the global mean plus a multiple of the standard deviation of
+//! those means.
 
 use std::num::NonZeroUsize;
 
@@ -159,9 +160,10 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     let tree: ImmutableKdTree<f32, 3> = ImmutableKdTree::new_from_slice(&centred)
         .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
     let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
-    Ok(parallel::map_collect(&centred, |point| {
+    let order = spatial_order(&centred);
+    let in_order = parallel::map_collect(&order, |&index| {
         let neighbors = tree
-            .query(point)
+            .query(&centred[index as usize])
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         neighbors
@@ -170,5 +172,68 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
             .map(|n| f64::from(n.distance).sqrt())
             .sum::<f64>()
             / k as f64
-    }))
+    });
+    let mut means = vec![0.0; positions.len()];
+    for (&index, mean) in order.iter().zip(in_order) {
+        means[index as usize] = mean;
+    }
+    Ok(means)
+}
+
+/// The point indices in Morton (Z-curve) order of their coordinates on a
+/// 2^21 grid over the bounding box: neighbouring queries then walk the same
+/// parts of the tree, which stay in cache.
+fn spatial_order(points: &[[f32; 3]]) -> Vec<u32> {
+    let mut low = [f32::INFINITY; 3];
+    let mut high = [f32::NEG_INFINITY; 3];
+    for point in points {
+        for axis in 0..3 {
+            low[axis] = low[axis].min(point[axis]);
+            high[axis] = high[axis].max(point[axis]);
+        }
+    }
+    let scale = [0, 1, 2]
+        .map(|axis| f64::from((1u32 << 21) - 1) / f64::from(high[axis] - low[axis]).max(f64::MIN_POSITIVE));
+    let mut keyed: Vec<(u64, u32)> = parallel::map_collect_enumerated(points, |index, point| {
+        let cell = [0, 1, 2].map(|axis| (f64::from(point[axis] - low[axis]) * scale[axis]) as u64);
+        (
+            spread(cell[0]) | spread(cell[1]) << 1 | spread(cell[2]) << 2,
+            index as u32,
+        )
+    });
+    parallel::sort_unstable_by_key(&mut keyed, |&(key, index)| (key, index));
+    keyed.into_iter().map(|(_, index)| index).collect()
+}
+
+/// The low 21 bits of `v`, two zero bits after each.
+fn spread(v: u64) -> u64 {
+    let mut x = v & 0x1f_ffff;
+    x = (x | x << 32) & 0x1f_0000_0000_ffff;
+    x = (x | x << 16) & 0x1f_0000_ff00_00ff;
+    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
+    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
+    (x | x << 2) & 0x1249_2492_4924_9249
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spread_puts_two_zero_bits_after_each_bit() {
+        assert_eq!(spread(0b101), 0b1_000_001);
+        assert_eq!(spread(0x1f_ffff), 0x1249_2492_4924_9249);
+        assert_eq!(spread(1 << 21), 0, "bits above 21 are dropped");
+    }
+
+    #[test]
+    fn spatial_order_is_a_permutation_that_keeps_neighbours_together() {
+        let points: Vec<[f32; 3]> = (0..1000).map(|i| [((i * 7919) % 1000) as f32, 0.0, 0.0]).collect();
+        let order = spatial_order(&points);
+        let xs: Vec<f32> = order.iter().map(|&i| points[i as usize][0]).collect();
+        assert!(xs.windows(2).all(|w| w[0] <= w[1]), "one axis: sorted");
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..1000).collect::<Vec<u32>>());
+    }
 }
