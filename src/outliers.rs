@@ -163,7 +163,7 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     let order = spatial_order(&centred);
     let in_order = parallel::map_collect(&order, |&index| {
         let neighbors = tree
-            .query(&centred[index as usize])
+            .query(&centred[index])
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         neighbors
@@ -175,7 +175,7 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     });
     let mut means = vec![0.0; positions.len()];
     for (&index, mean) in order.iter().zip(in_order) {
-        means[index as usize] = mean;
+        means[index] = mean;
     }
     Ok(means)
 }
@@ -183,7 +183,7 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
 /// The point indices in Morton (Z-curve) order of their coordinates on a
 /// 2^21 grid over the bounding box: neighbouring queries then walk the same
 /// parts of the tree, which stay in cache.
-fn spatial_order(points: &[[f32; 3]]) -> Vec<u32> {
+fn spatial_order(points: &[[f32; 3]]) -> Vec<usize> {
     let mut low = [f32::INFINITY; 3];
     let mut high = [f32::NEG_INFINITY; 3];
     for point in points {
@@ -194,7 +194,7 @@ fn spatial_order(points: &[[f32; 3]]) -> Vec<u32> {
     }
     let scale = [0, 1, 2]
         .map(|axis| f64::from((1u32 << 21) - 1) / f64::from(high[axis] - low[axis]).max(f64::MIN_POSITIVE));
-    let mut keyed: Vec<(u64, u32)> = parallel::map_collect_enumerated(points, |index, point| {
+    let mut keyed: Vec<(u64, usize)> = parallel::map_collect_enumerated(points, |index, point| {
         let cell = [0, 1, 2].map(|axis| (f64::from(point[axis] - low[axis]) * scale[axis]) as u64);
         (
             spread(cell[0]) | spread(cell[1]) << 1 | spread(cell[2]) << 2,
@@ -228,12 +228,14 @@ mod tests {
 
     #[test]
     fn spatial_order_is_a_permutation_that_keeps_neighbours_together() {
-        let points: Vec<[f32; 3]> = (0..1000).map(|i| [((i * 7919) % 1000) as f32, 0.0, 0.0]).collect();
+        let points: Vec<[f32; 3]> = (0..1000)
+            .map(|i| [((i * 7919) % 1000) as f32, 0.0, 0.0])
+            .collect();
         let order = spatial_order(&points);
-        let xs: Vec<f32> = order.iter().map(|&i| points[i as usize][0]).collect();
+        let xs: Vec<f32> = order.iter().map(|&i| points[i][0]).collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]), "one axis: sorted");
         let mut sorted = order.clone();
         sorted.sort_unstable();
-        assert_eq!(sorted, (0..1000).collect::<Vec<u32>>());
+        assert_eq!(sorted, (0..1000).collect::<Vec<usize>>());
     }
 }
