@@ -198,7 +198,7 @@ fn spatial_order(points: &[[f32; 3]]) -> Vec<usize> {
         let cell = [0, 1, 2].map(|axis| (f64::from(point[axis] - low[axis]) * scale[axis]) as u64);
         (
             spread(cell[0]) | spread(cell[1]) << 1 | spread(cell[2]) << 2,
-            index as u32,
+            index,
         )
     });
     parallel::sort_unstable_by_key(&mut keyed, |&(key, index)| (key, index));
