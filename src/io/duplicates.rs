@@ -17,13 +17,13 @@ where
     C: Fn(&Point3<f32>) -> bool + Sync + Send,
 {
     let shards = Shards::scatter(positions, |index, p| {
-        considered(p).then(|| (key(p), (index as u32, key(p))))
+        considered(p).then(|| (key(p), (index as u32, *p)))
     });
     let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
         let mut seen = HashSet::with_capacity_and_hasher(shards.len(shard), table_hasher());
         shards
             .records(shard)
-            .filter(|(_, key)| !seen.insert(*key))
+            .filter(|(_, point)| !seen.insert(key(point)))
             .map(|&(index, _)| index as usize)
             .collect::<Vec<usize>>()
     });
