@@ -8,7 +8,7 @@ use crate::fill::{self, ElementMap};
 use crate::noise::WhiteNoise;
 use crate::parallel;
 use crate::plane::Plane;
-use crate::simd::is_non_finite;
+use crate::simd::is_finite_point;
 
 impl PointCloud {
     /// Every point moved to its closest point on `plane`, one-to-one and in
@@ -103,7 +103,7 @@ impl ElementMap for Projection {
 
     #[inline(always)]
     fn is_valid(&self, point: &Point3<f32>) -> bool {
-        !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
+        is_finite_point(point)
     }
 }
 

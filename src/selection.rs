@@ -10,7 +10,7 @@ use crate::cloud::{PointCloud, first_non_finite};
 use crate::error::Result;
 use crate::fill::{self, Piece};
 use crate::parallel::{self, CHUNK_LEN};
-use crate::simd::{self, Kernel, is_non_finite};
+use crate::simd::{self, Kernel, is_finite_point};
 
 /// Survivors staged on the stack before they are copied out.
 const STAGE_LEN: usize = 256;
@@ -169,12 +169,6 @@ impl PointTest for KeepNone {
     }
 }
 
-/// Whether every coordinate of `point` is finite, in vectorisable form.
-#[inline(always)]
-fn is_finite(point: &Point3<f32>) -> bool {
-    !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
-}
-
 /// Counts a work unit's kept points and checks them all finite.
 struct CountChunk<'a, T> {
     test: &'a T,
@@ -189,7 +183,7 @@ impl<T: PointTest> Kernel for CountChunk<'_, T> {
         let mut count = 0;
         let mut all_finite = true;
         for point in self.chunk {
-            all_finite &= is_finite(point);
+            all_finite &= is_finite_point(point);
             count += usize::from(self.test.keep(point));
         }
         (count, all_finite)
@@ -211,7 +205,7 @@ impl<T: PointTest> Kernel for JudgeChunk<'_, T> {
         let mut kept = 0;
         let mut all_finite = true;
         for (flag, point) in flags.iter_mut().zip(self.chunk) {
-            all_finite &= is_finite(point);
+            all_finite &= is_finite_point(point);
             *flag = self.test.keep(point);
             kept += usize::from(*flag);
         }

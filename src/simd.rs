@@ -38,9 +38,15 @@ pub(crate) fn dispatch<K: Kernel>(kernel: K) -> K::Output {
 /// Whether `value` is NaN or infinite, by its exponent bits: integer work that
 /// vectorises where `f32::is_finite` in a chain of `&&` does not.
 #[inline(always)]
-pub(crate) fn is_non_finite(value: f32) -> bool {
+fn is_non_finite(value: f32) -> bool {
     const EXPONENT: u32 = 0x7f80_0000;
     value.to_bits() & EXPONENT == EXPONENT
+}
+
+/// Whether every coordinate of `point` is finite, in vectorisable form.
+#[inline(always)]
+pub(crate) fn is_finite_point(point: &nalgebra::Point3<f32>) -> bool {
+    !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
 }
 
 #[cfg(test)]
