@@ -295,6 +295,7 @@ mod tests {
         let mut items: Vec<u64> = (1..=(CHUNK_LEN as u64 + 19)).collect();
         map_in_place(&mut items, &Square).unwrap();
         assert!(items.iter().zip(1..).all(|(&v, i)| v == i * i));
+        let mut items: Vec<u64> = vec![1; CHUNK_LEN + 19];
         items[CHUNK_LEN + 2] = 0;
         assert_eq!(map_in_place(&mut items, &Square), Err(CHUNK_LEN + 2));
     }
