@@ -109,6 +109,8 @@ impl PointCloud {
             let color = colors.map_or([0; 3], |colors| colors[index]);
             Some((cell_key(cell), (index as u32, cell, positions[index], color)))
         });
+        // The records hold everything the shards need (32 bytes a point).
+        drop(cells);
         let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
             let mut slots = HashMap::with_capacity_and_hasher(shards.len(shard) / 4, table_hasher());
             let mut voxels: Vec<Voxel> = Vec::new();

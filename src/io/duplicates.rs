@@ -16,15 +16,17 @@ pub(crate) fn duplicate_indices<C>(positions: &[Point3<f32>], considered: C) -> 
 where
     C: Fn(&Point3<f32>) -> bool + Sync + Send,
 {
+    // Records hold the index alone (4 bytes a point): at 100M points the
+    // memory matters more than gathering each position back.
     let shards = Shards::scatter(positions, |index, p| {
-        considered(p).then(|| (key(p), (index as u32, *p)))
+        considered(p).then(|| (key(p), index as u32))
     });
     let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
         let mut seen = HashSet::with_capacity_and_hasher(shards.len(shard), table_hasher());
         shards
             .records(shard)
-            .filter(|(_, point)| !seen.insert(key(point)))
-            .map(|&(index, _)| index as usize)
+            .map(|&index| index as usize)
+            .filter(|&index| !seen.insert(key(&positions[index])))
             .collect::<Vec<usize>>()
     });
     let mut duplicates: Vec<usize> = per_shard.into_iter().flatten().collect();
