@@ -51,7 +51,8 @@ impl PointCloud {
     /// The grid starts at the cloud's minimum corner. Output order is
     /// deterministic: voxels in the order of their first point in the input.
     /// Sums are in f64, so centroids are exact to f32 rounding however many
-    /// points a voxel holds.
+    /// points a voxel holds. Working memory is about 32 bytes a point besides
+    /// the result.
     ///
     /// # Errors
     /// `voxel_size` not finite or `<= 0`, or so small that a voxel index
