@@ -245,10 +245,19 @@ fn check_length(attribute: &'static str, expected: usize, got: usize) -> Result<
     }
 }
 
-/// Whether all three coordinates are finite.
-#[inline]
+/// Whether all three coordinates are finite. Branch-free, from the exponent
+/// bits, so that it vectorises inside the kernels (a chain of
+/// `f32::is_finite` joined by `&&` does not).
+#[inline(always)]
 pub(crate) fn is_finite(point: &Point3<f32>) -> bool {
-    point.x.is_finite() && point.y.is_finite() && point.z.is_finite()
+    !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
+}
+
+/// Whether `value` is NaN or infinite: all its exponent bits are set.
+#[inline(always)]
+fn is_non_finite(value: f32) -> bool {
+    const EXPONENT: u32 = 0x7f80_0000;
+    value.to_bits() & EXPONENT == EXPONENT
 }
 
 /// The error for the first non-finite position, given per-chunk results in
@@ -268,5 +277,53 @@ pub(crate) fn non_finite_error(positions: &[Point3<f32>], index: usize) -> Error
     Error::NonFinitePoint {
         index,
         position: positions[index].into(),
+    }
+}
+
+/// The per-axis minimum and maximum of the positions, in f64.
+///
+/// # Errors
+/// [`Error::NonFinitePoint`] for the first non-finite position.
+pub(crate) fn bounding_box(positions: &[Point3<f32>]) -> Result<([f64; 3], [f64; 3])> {
+    let boxes = parallel::map_chunks(positions, |chunk_index, chunk| {
+        let mut low = [f32::INFINITY; 3];
+        let mut high = [f32::NEG_INFINITY; 3];
+        for (offset, point) in chunk.iter().enumerate() {
+            if !is_finite(point) {
+                return Err(chunk_index * parallel::CHUNK_LEN + offset);
+            }
+            for axis in 0..3 {
+                low[axis] = low[axis].min(point[axis]);
+                high[axis] = high[axis].max(point[axis]);
+            }
+        }
+        Ok((low, high))
+    });
+    let boxes = first_non_finite(positions, boxes)?;
+    let low = [0, 1, 2].map(|axis| f64::from(boxes.iter().map(|b| b.0[axis]).fold(f32::INFINITY, f32::min)));
+    let high =
+        [0, 1, 2].map(|axis| f64::from(boxes.iter().map(|b| b.1[axis]).fold(f32::NEG_INFINITY, f32::max)));
+    Ok((low, high))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_test_matches_the_standard_library() {
+        for value in [
+            0.0,
+            -0.0,
+            1.0,
+            f32::MAX,
+            f32::MIN_POSITIVE,
+            1e-45,
+            f32::NAN,
+            f32::INFINITY,
+        ] {
+            assert_eq!(is_non_finite(value), !value.is_finite(), "{value}");
+            assert_eq!(is_non_finite(-value), !value.is_finite(), "{value}");
+        }
     }
 }

@@ -9,7 +9,7 @@ use kiddo::leaf_strategy::VecOfArenas;
 use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
 use nalgebra::Point3;
 
-use crate::cloud::{PointCloud, first_non_finite, is_finite};
+use crate::cloud::{PointCloud, bounding_box};
 use crate::error::{Error, Result};
 use crate::parallel;
 use crate::partition::Partition;
@@ -147,17 +147,13 @@ type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3
 
 /// Every point's mean distance to its `k` nearest other points, in f64.
 fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f64>> {
-    let sums = parallel::map_chunks(positions, |chunk_index, chunk| {
-        let start = chunk_index * parallel::CHUNK_LEN;
-        match chunk.iter().position(|p| !is_finite(p)) {
-            Some(offset) => Err(start + offset),
-            None => Ok(chunk
-                .iter()
-                .map(|p| p.coords.cast::<f64>())
-                .sum::<nalgebra::Vector3<f64>>()),
-        }
+    let (low, high) = bounding_box(positions)?;
+    let sums = parallel::map_chunks(positions, |_, chunk| {
+        chunk
+            .iter()
+            .map(|p| p.coords.cast::<f64>())
+            .sum::<nalgebra::Vector3<f64>>()
     });
-    let sums = first_non_finite(positions, sums)?;
     let centroid = sums.iter().sum::<nalgebra::Vector3<f64>>() / positions.len() as f64;
     let centred: Vec<[f32; 3]> = parallel::map_collect(positions, |p| {
         (p.coords.cast::<f64>() - centroid).cast::<f32>().into()
@@ -165,7 +161,7 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     let tree: NeighbourTree = KdTree::new_from_slice(&centred)
         .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
     let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
-    let order = spatial_order(&centred);
+    let order = spatial_order(positions, low, high);
     let in_order = parallel::map_collect(&order, |&index| {
         let neighbors = tree
             .query(&centred[index])
@@ -186,21 +182,13 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
 }
 
 /// The point indices in Morton (Z-curve) order of their coordinates on a
-/// 2^21 grid over the bounding box: neighbouring queries then walk the same
-/// parts of the tree, which stay in cache.
-fn spatial_order(points: &[[f32; 3]]) -> Vec<usize> {
-    let mut low = [f32::INFINITY; 3];
-    let mut high = [f32::NEG_INFINITY; 3];
-    for point in points {
-        for axis in 0..3 {
-            low[axis] = low[axis].min(point[axis]);
-            high[axis] = high[axis].max(point[axis]);
-        }
-    }
-    let scale = [0, 1, 2]
-        .map(|axis| f64::from((1u32 << 21) - 1) / f64::from(high[axis] - low[axis]).max(f64::MIN_POSITIVE));
+/// 2^21 grid over their bounding box `low`..`high`: neighbouring queries then
+/// walk the same parts of the tree, which stay in cache.
+fn spatial_order(points: &[Point3<f32>], low: [f64; 3], high: [f64; 3]) -> Vec<usize> {
+    let scale =
+        [0, 1, 2].map(|axis| f64::from((1u32 << 21) - 1) / (high[axis] - low[axis]).max(f64::MIN_POSITIVE));
     let mut keyed: Vec<(u64, usize)> = parallel::map_collect_enumerated(points, |index, point| {
-        let cell = [0, 1, 2].map(|axis| (f64::from(point[axis] - low[axis]) * scale[axis]) as u64);
+        let cell = [0, 1, 2].map(|axis| ((f64::from(point[axis]) - low[axis]) * scale[axis]) as u64);
         (
             spread(cell[0]) | spread(cell[1]) << 1 | spread(cell[2]) << 2,
             index,
@@ -233,11 +221,12 @@ mod tests {
 
     #[test]
     fn spatial_order_is_a_permutation_that_keeps_neighbours_together() {
-        let points: Vec<[f32; 3]> = (0..1000)
-            .map(|i| [((i * 7919) % 1000) as f32, 0.0, 0.0])
+        let points: Vec<Point3<f32>> = (0..1000)
+            .map(|i| Point3::new(((i * 7919) % 1000) as f32, 0.0, 0.0))
             .collect();
-        let order = spatial_order(&points);
-        let xs: Vec<f32> = order.iter().map(|&i| points[i][0]).collect();
+        let (low, high) = bounding_box(&points).unwrap();
+        let order = spatial_order(&points, low, high);
+        let xs: Vec<f32> = order.iter().map(|&i| points[i].x).collect();
         assert!(xs.windows(2).all(|w| w[0] <= w[1]), "one axis: sorted");
         let mut sorted = order.clone();
         sorted.sort_unstable();

@@ -8,7 +8,6 @@ use crate::fill::{self, ElementMap};
 use crate::noise::WhiteNoise;
 use crate::parallel;
 use crate::plane::Plane;
-use crate::simd::is_finite_point;
 
 impl PointCloud {
     /// Every point moved to its closest point on `plane`, one-to-one and in
@@ -103,7 +102,7 @@ impl ElementMap for Projection {
 
     #[inline(always)]
     fn is_valid(&self, point: &Point3<f32>) -> bool {
-        is_finite_point(point)
+        is_finite(point)
     }
 }
 

@@ -6,11 +6,11 @@
 
 use nalgebra::Point3;
 
-use crate::cloud::{PointCloud, first_non_finite};
+use crate::cloud::{PointCloud, first_non_finite, is_finite};
 use crate::error::Result;
 use crate::fill::{self, Piece};
 use crate::parallel::{self, CHUNK_LEN};
-use crate::simd::{self, Kernel, is_finite_point};
+use crate::simd::{self, Kernel};
 
 /// Survivors staged on the stack before they are copied out.
 const STAGE_LEN: usize = 256;
@@ -26,7 +26,7 @@ pub(crate) trait PointTest: Sync {
 ///
 /// # Errors
 /// [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) for the first NaN or
-/// infinite position, found in the counting pass.
+/// infinite position, found in the judging pass.
 pub(crate) fn kept_indices<T: PointTest>(positions: &[Point3<f32>], test: &T) -> Result<Vec<usize>> {
     Ok(write_kept(positions, &verdicts(positions, test)?, &Index))
 }
@@ -93,7 +93,7 @@ fn finite_or_first_bad(
     if all_finite {
         return Ok(());
     }
-    let offset = chunk.iter().position(|p| !p.iter().all(|v| v.is_finite()));
+    let offset = chunk.iter().position(|p| !is_finite(p));
     Err(chunk_index * CHUNK_LEN + offset.expect("a non-finite point was seen"))
 }
 
@@ -183,7 +183,7 @@ impl<T: PointTest> Kernel for CountChunk<'_, T> {
         let mut count = 0;
         let mut all_finite = true;
         for point in self.chunk {
-            all_finite &= is_finite_point(point);
+            all_finite &= is_finite(point);
             count += usize::from(self.test.keep(point));
         }
         (count, all_finite)
@@ -205,7 +205,7 @@ impl<T: PointTest> Kernel for JudgeChunk<'_, T> {
         let mut kept = 0;
         let mut all_finite = true;
         for (flag, point) in flags.iter_mut().zip(self.chunk) {
-            all_finite &= is_finite_point(point);
+            all_finite &= is_finite(point);
             *flag = self.test.keep(point);
             kept += usize::from(*flag);
         }

@@ -35,20 +35,6 @@ pub(crate) fn dispatch<K: Kernel>(kernel: K) -> K::Output {
     pulp::Arch::new().dispatch(Dispatched(kernel))
 }
 
-/// Whether `value` is NaN or infinite, by its exponent bits: integer work that
-/// vectorises where `f32::is_finite` in a chain of `&&` does not.
-#[inline(always)]
-fn is_non_finite(value: f32) -> bool {
-    const EXPONENT: u32 = 0x7f80_0000;
-    value.to_bits() & EXPONENT == EXPONENT
-}
-
-/// Whether every coordinate of `point` is finite, in vectorisable form.
-#[inline(always)]
-pub(crate) fn is_finite_point(point: &nalgebra::Point3<f32>) -> bool {
-    !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -69,22 +55,5 @@ mod tests {
         let values: Vec<f64> = (0..1000).map(|i| 1.0 / f64::from(i + 1)).collect();
         let serial: f64 = values.iter().sum();
         assert_eq!(dispatch(Sum(&values)).to_bits(), serial.to_bits());
-    }
-
-    #[test]
-    fn non_finite_test_matches_the_standard_library() {
-        for value in [
-            0.0,
-            -0.0,
-            1.0,
-            f32::MAX,
-            f32::MIN_POSITIVE,
-            1e-45,
-            f32::NAN,
-            f32::INFINITY,
-        ] {
-            assert_eq!(is_non_finite(value), !value.is_finite(), "{value}");
-            assert_eq!(is_non_finite(-value), !value.is_finite(), "{value}");
-        }
     }
 }

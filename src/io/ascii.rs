@@ -266,10 +266,7 @@ impl<'a> Iterator for Tokens<'a> {
     #[inline]
     fn next(&mut self) -> Option<&'a [u8]> {
         let line = self.line;
-        let mut start = self.position;
-        while start < line.len() && is_separator(line[start]) {
-            start += 1;
-        }
+        let start = skip_separators(line, self.position);
         if start == line.len() {
             self.position = start;
             return None;
