@@ -92,8 +92,13 @@ mod error;
 mod fill;
 #[cfg(any(feature = "render", feature = "rerun"))]
 mod footprint;
+mod grid_search;
 mod interop;
 pub mod io;
+mod nearest_mean;
+mod neighbor_grid;
+mod neighbor_means;
+mod neighbor_scale;
 mod noise;
 mod outliers;
 mod parallel;

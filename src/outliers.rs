@@ -1,16 +1,12 @@
 //! Statistical outlier removal: the mean distance of every point to its k
-//! nearest other points, by a `kiddo` k-d tree queried in Morton order,
-//! against the global mean plus a multiple of the standard deviation of
-//! those means.
+//! nearest other points (see [`crate::neighbor_means`]) against the global
+//! mean plus a multiple of the standard deviation of those means.
 
-use std::num::NonZeroUsize;
-
-use kiddo::leaf_strategy::VecOfArenas;
-use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
 use nalgebra::Point3;
 
 use crate::cloud::{PointCloud, bounding_box};
 use crate::error::{Error, Result};
+use crate::neighbor_means;
 use crate::parallel;
 use crate::partition::Partition;
 
@@ -141,11 +137,8 @@ impl PointCloud {
     }
 }
 
-/// kiddo's immutable tree with leaves of 16 points rather than its default
-/// 32: 14% faster for 21-nearest queries on a 1M-point scan, measured here.
-type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3, 16>;
-
-/// Every point's mean distance to its `k` nearest other points, in f64.
+/// Every point's mean distance to its `k` nearest other points, in f64,
+/// measured about the cloud's centroid.
 fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f64>> {
     let (low, high) = bounding_box(positions)?;
     let sums = parallel::map_chunks(positions, |_, chunk| {
@@ -158,78 +151,8 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     let centred: Vec<[f32; 3]> = parallel::map_collect(positions, |p| {
         (p.coords.cast::<f64>() - centroid).cast::<f32>().into()
     });
-    let tree: NeighbourTree = KdTree::new_from_slice(&centred)
-        .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
-    let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
-    let order = spatial_order(positions, low, high);
-    let in_order = parallel::map_collect(&order, |&index| {
-        let neighbors = tree
-            .query(&centred[index])
-            .nearest_n::<SquaredEuclidean<f32>>(wanted)
-            .execute();
-        neighbors
-            .iter()
-            .skip(1)
-            .map(|n| f64::from(n.distance).sqrt())
-            .sum::<f64>()
-            / k as f64
-    });
-    let mut means = vec![0.0; positions.len()];
-    for (&index, mean) in order.iter().zip(in_order) {
-        means[index] = mean;
-    }
-    Ok(means)
+    let centred_low = [0, 1, 2].map(|axis| low[axis] - centroid[axis]);
+    let centred_high = [0, 1, 2].map(|axis| high[axis] - centroid[axis]);
+    neighbor_means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
 }
 
-/// The point indices in Morton (Z-curve) order of their coordinates on a
-/// 2^21 grid over their bounding box `low`..`high`: neighbouring queries then
-/// walk the same parts of the tree, which stay in cache.
-fn spatial_order(points: &[Point3<f32>], low: [f64; 3], high: [f64; 3]) -> Vec<usize> {
-    let scale =
-        [0, 1, 2].map(|axis| f64::from((1u32 << 21) - 1) / (high[axis] - low[axis]).max(f64::MIN_POSITIVE));
-    let mut keyed: Vec<(u64, usize)> = parallel::map_collect_enumerated(points, |index, point| {
-        let cell = [0, 1, 2].map(|axis| ((f64::from(point[axis]) - low[axis]) * scale[axis]) as u64);
-        (
-            spread(cell[0]) | spread(cell[1]) << 1 | spread(cell[2]) << 2,
-            index,
-        )
-    });
-    parallel::sort_unstable_by_key(&mut keyed, |&(key, index)| (key, index));
-    keyed.into_iter().map(|(_, index)| index).collect()
-}
-
-/// The low 21 bits of `v`, two zero bits after each.
-fn spread(v: u64) -> u64 {
-    let mut x = v & 0x1f_ffff;
-    x = (x | x << 32) & 0x1f_0000_0000_ffff;
-    x = (x | x << 16) & 0x1f_0000_ff00_00ff;
-    x = (x | x << 8) & 0x100f_00f0_0f00_f00f;
-    x = (x | x << 4) & 0x10c3_0c30_c30c_30c3;
-    (x | x << 2) & 0x1249_2492_4924_9249
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn spread_puts_two_zero_bits_after_each_bit() {
-        assert_eq!(spread(0b101), 0b1_000_001);
-        assert_eq!(spread(0x1f_ffff), 0x1249_2492_4924_9249);
-        assert_eq!(spread(1 << 21), 0, "bits above 21 are dropped");
-    }
-
-    #[test]
-    fn spatial_order_is_a_permutation_that_keeps_neighbours_together() {
-        let points: Vec<Point3<f32>> = (0..1000)
-            .map(|i| Point3::new(((i * 7919) % 1000) as f32, 0.0, 0.0))
-            .collect();
-        let (low, high) = bounding_box(&points).unwrap();
-        let order = spatial_order(&points, low, high);
-        let xs: Vec<f32> = order.iter().map(|&i| points[i].x).collect();
-        assert!(xs.windows(2).all(|w| w[0] <= w[1]), "one axis: sorted");
-        let mut sorted = order.clone();
-        sorted.sort_unstable();
-        assert_eq!(sorted, (0..1000).collect::<Vec<usize>>());
-    }
-}

@@ -1,0 +1,225 @@
+//! The k-nearest search on a [`NeighborGrid`]: each query point is measured
+//! against every point of the block of cells within a radius of its own
+//! cell, in one vectorised pass. Its k + 1 smallest squared distances are
+//! exact when the largest of them is shorter than the distance from the
+//! point to the block's faces: nothing outside can then be nearer. Points
+//! for which that cannot be shown stay pending for a larger radius or
+//! another grid.
+//!
+//! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
+//! metric, so a point's answer is the same whichever search finds it.
+
+use crate::nearest_mean::{LANES, Selection, nearest_mean};
+use crate::neighbor_grid::NeighborGrid;
+use crate::parallel;
+use crate::simd::{Kernel, dispatch};
+
+/// Query points per work unit.
+const QUERIES_PER_TASK: usize = 4096;
+
+/// Relative margin by which a candidate's squared distance must stay inside
+/// the block's faces: far above the rounding of the cell assignment (f64)
+/// and of the f32 distances.
+const FACE_MARGIN: f64 = 1e-5;
+
+/// What [`search`] found for one query.
+pub(crate) enum Found {
+    /// The mean distance of the point at this input index.
+    Mean(u32, f64),
+    /// The point at this position in cell order needs a wider search.
+    Pending(u32),
+}
+
+/// Searches `radius` cells around the cells of `queries` (positions in cell
+/// order, ascending) for each one's `k` nearest other points.
+pub(crate) fn search(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64) -> Vec<Found> {
+    let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
+    let found = parallel::map_parts(tasks, |_, queries| {
+        dispatch(SearchTask {
+            grid,
+            queries,
+            k,
+            radius,
+        })
+    });
+    found.into_iter().flatten().collect()
+}
+
+/// The search for a run of queries.
+struct SearchTask<'a> {
+    grid: &'a NeighborGrid,
+    queries: &'a [u32],
+    k: usize,
+    radius: u64,
+}
+
+/// Reusable buffers of one task.
+#[derive(Default)]
+struct Scratch {
+    xs: Vec<f32>,
+    ys: Vec<f32>,
+    zs: Vec<f32>,
+    squared: Vec<f32>,
+    selection: Selection,
+}
+
+impl Kernel for SearchTask<'_> {
+    type Output = Vec<Found>;
+
+    #[inline(always)]
+    fn run(self) -> Vec<Found> {
+        let grid = self.grid;
+        let side = 2 * self.radius as usize + 1;
+        let mut cursors = vec![None::<usize>; side * side];
+        let mut scratch = Scratch::default();
+        let mut found = Vec::with_capacity(self.queries.len());
+        let mut reach = None;
+        let mut cell = None::<usize>;
+        let mut faces = [(0.0, 0.0); 3];
+        for &position in self.queries {
+            let own = position_cell(grid, cell, position);
+            if cell != Some(own) {
+                cell = Some(own);
+                let coordinates = grid.coordinates(grid.cell_keys[own]);
+                gather_block(grid, coordinates, self.radius, &mut cursors, &mut scratch);
+                faces = block_faces(grid, coordinates, self.radius);
+            }
+            let query = grid.positions[position as usize];
+            match mean_distance(query, &faces, reach, self.k, &mut scratch) {
+                Some((mean, farthest)) => {
+                    found.push(Found::Mean(grid.original()[position as usize], mean));
+                    reach = Some(farthest);
+                }
+                None => found.push(Found::Pending(position)),
+            }
+        }
+        found
+    }
+}
+
+/// The cell holding the point at `position`, at or after the cell `from`.
+#[inline(always)]
+fn position_cell(grid: &NeighborGrid, from: Option<usize>, position: u32) -> usize {
+    let starts = &grid.cell_starts;
+    let mut cell = from.unwrap_or(0);
+    if starts[cell + 1] <= position {
+        cell += 1;
+        if starts[cell + 1] <= position {
+            cell += starts[cell..].partition_point(|&start| start <= position) - 1;
+        }
+    }
+    cell
+}
+
+/// Copies the points of the block of cells within `radius` cells of the
+/// cell at `coordinates` into `scratch`, advancing one cursor per row.
+#[inline(always)]
+fn gather_block(
+    grid: &NeighborGrid,
+    coordinates: [u64; 3],
+    radius: u64,
+    cursors: &mut [Option<usize>],
+    scratch: &mut Scratch,
+) {
+    let [nx, ny, nz] = grid.dims;
+    scratch.xs.clear();
+    scratch.ys.clear();
+    scratch.zs.clear();
+    let low_x = coordinates[0].saturating_sub(radius);
+    let high_x = (coordinates[0] + radius).min(nx - 1);
+    let side = 2 * radius + 1;
+    for z in coordinates[2].saturating_sub(radius)..=(coordinates[2] + radius).min(nz - 1) {
+        for y in coordinates[1].saturating_sub(radius)..=(coordinates[1] + radius).min(ny - 1) {
+            let row = ((z + radius - coordinates[2]) * side + (y + radius - coordinates[1])) as usize;
+            let row_start = (z * ny + y) * nx;
+            let at = advance(&grid.cell_keys, cursors[row], row_start + low_x);
+            cursors[row] = Some(at);
+            let end = advance(&grid.cell_keys, Some(at), row_start + high_x + 1);
+            let points = grid.cell_starts[at] as usize..grid.cell_starts[end] as usize;
+            for point in &grid.positions[points] {
+                scratch.xs.push(point[0]);
+                scratch.ys.push(point[1]);
+                scratch.zs.push(point[2]);
+            }
+        }
+    }
+}
+
+/// The first position at or after `from` (the start when `None`) of the
+/// ascending `keys` whose key is `>= target`: a few steps, else bisection.
+#[inline(always)]
+fn advance(keys: &[u64], from: Option<usize>, target: u64) -> usize {
+    let Some(mut at) = from else {
+        return keys.partition_point(|&key| key < target);
+    };
+    for _ in 0..8 {
+        if at == keys.len() || keys[at] >= target {
+            return at;
+        }
+        at += 1;
+    }
+    at + keys[at..].partition_point(|&key| key < target)
+}
+
+/// The planes bounding the block within `radius` cells of the cell at
+/// `coordinates`, per axis (low, high); infinite on a side where the grid
+/// has no cell beyond.
+#[inline(always)]
+fn block_faces(grid: &NeighborGrid, coordinates: [u64; 3], radius: u64) -> [(f64, f64); 3] {
+    [0, 1, 2].map(|axis| {
+        let cell = coordinates[axis];
+        let low = if cell > radius {
+            grid.low[axis] + (cell - radius) as f64 * grid.cell_size
+        } else {
+            f64::NEG_INFINITY
+        };
+        let high = if cell + radius + 1 < grid.dims[axis] {
+            grid.low[axis] + (cell + radius + 1) as f64 * grid.cell_size
+        } else {
+            f64::INFINITY
+        };
+        (low, high)
+    })
+}
+
+/// The mean distance of `query` to its `k` nearest other points among the
+/// gathered block, with the squared distance of the farthest of the k + 1
+/// nearest (itself included), or `None` when points outside the block might
+/// be nearer. `reach` is that squared distance for the previous query.
+#[inline(always)]
+fn mean_distance(
+    query: [f32; 3],
+    faces: &[(f64, f64); 3],
+    reach: Option<f32>,
+    k: usize,
+    scratch: &mut Scratch,
+) -> Option<(f64, f32)> {
+    let inside = (0..3)
+        .map(|axis| {
+            let at = f64::from(query[axis]);
+            (at - faces[axis].0).min(faces[axis].1 - at)
+        })
+        .fold(f64::INFINITY, f64::min);
+    let limit = below_f32(inside * inside * (1.0 - FACE_MARGIN));
+    scratch.squared.clear();
+    scratch.squared.extend(
+        scratch.xs.iter().zip(&scratch.ys).zip(&scratch.zs).map(|((&x, &y), &z)| {
+            let dx = x - query[0];
+            let dy = y - query[1];
+            let dz = z - query[2];
+            dx * dx + dy * dy + dz * dz
+        }),
+    );
+    let padded = scratch.squared.len().next_multiple_of(LANES);
+    scratch.squared.resize(padded, f32::INFINITY);
+    nearest_mean(&scratch.squared, limit, reach, k, &mut scratch.selection)
+}
+
+/// The largest f32 not above `value` (non-negative).
+fn below_f32(value: f64) -> f32 {
+    if value >= f64::from(f32::MAX) {
+        return f32::MAX;
+    }
+    let rounded = value as f32;
+    if f64::from(rounded) > value { rounded.next_down() } else { rounded }
+}

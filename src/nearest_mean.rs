@@ -1,0 +1,160 @@
+//! The k + 1 smallest of a point's squared candidate distances, and their
+//! mean root, without sorting.
+//!
+//! A point's candidates (a few dozen to a few hundred f32 squared
+//! distances) are counted against eight thresholds at once in one
+//! vectorised pass; the lowest threshold that holds k + 1 of them is kept,
+//! the few extra values below it are dropped from the top, and the roots of
+//! the rest are summed in fixed point, exactly, so the mean does not depend
+//! on the order the candidates came in. Sorting a few dozen values per point
+//! took longer than measuring all the distances.
+
+/// Values counted at a time; candidate buffers are padded to a multiple of
+/// it with `f32::INFINITY`.
+pub(crate) const LANES: usize = 16;
+
+/// The thresholds tried at once, as multiples of a guessed squared reach.
+const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];
+
+/// Extra values below the lowest threshold that are dropped one by one;
+/// more than this makes the guess shrink.
+const MAX_EXCESS: usize = 6;
+
+/// Rounds of guessing before a full selection.
+const MAX_ROUNDS: usize = 8;
+
+/// Reusable buffer of [`nearest_mean`].
+#[derive(Default)]
+pub(crate) struct Selection {
+    near: Vec<f32>,
+}
+
+/// The mean root of the `k + 1` smallest of `squared` (padded, see
+/// [`LANES`]) when all of them are `<= limit`, with the largest of them:
+/// the query's mean distance to its `k` nearest other points (its own zero
+/// is among the smallest) and its squared reach. `None` when fewer than
+/// `k + 1` values are `<= limit`.
+///
+/// `guess` is a squared reach expected to be close, such as a neighbouring
+/// query's; it only sets the speed.
+#[inline(always)]
+pub(crate) fn nearest_mean(
+    squared: &[f32],
+    limit: f32,
+    guess: Option<f32>,
+    k: usize,
+    selection: &mut Selection,
+) -> Option<(f64, f32)> {
+    let wanted = k + 1;
+    let mut base = guess.map_or(limit, |guess| guess.min(limit));
+    let mut threshold = None;
+    for _ in 0..MAX_ROUNDS {
+        let thresholds = RUNGS.map(|factor| (base * factor).min(limit));
+        let (rung, count) = lowest_rung_holding(squared, &thresholds, wanted);
+        match rung {
+            Some(0) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
+            Some(rung) => {
+                threshold = Some(thresholds[rung]);
+                break;
+            }
+            None if thresholds[RUNGS.len() - 1] >= limit => return None,
+            None if base > 0.0 => base *= RUNGS[RUNGS.len() - 1] / RUNGS[0],
+            None => base = limit / 1024.0,
+        }
+    }
+    let threshold = match threshold {
+        Some(threshold) => threshold,
+        None if count_within(squared, limit) >= wanted => limit,
+        None => return None,
+    };
+    let near = &mut selection.near;
+    gather_within(squared, threshold, near);
+    if near.len() - wanted > MAX_EXCESS {
+        near.select_nth_unstable_by(k, f32::total_cmp);
+        near.truncate(wanted);
+    }
+    while near.len() > wanted {
+        let largest = largest_position(near);
+        near.swap_remove(largest);
+    }
+    let reach = largest(near);
+    Some((mean_root(near, k), reach))
+}
+
+/// The mean square root of `squared` over `k`: the mean distance when
+/// `squared` holds a point's k + 1 nearest squared distances, its own zero
+/// included. The roots are summed as fixed-point integers scaled to the
+/// largest, so the sum is exact and the same in any order, and finer than
+/// an f64 sum.
+pub(crate) fn mean_root(squared: &[f32], k: usize) -> f64 {
+    let largest = largest(squared);
+    if largest == 0.0 {
+        return 0.0;
+    }
+    let largest_root = f64::from(largest).sqrt();
+    let exponent = ((largest_root.to_bits() >> 52) & 0x7ff) as i64 - 1022;
+    let headroom = 63 - i64::from(usize::BITS - squared.len().leading_zeros());
+    let scale = f64::from_bits(((1023 + headroom - exponent) as u64) << 52);
+    let sum: u64 = squared
+        .iter()
+        .map(|&value| (f64::from(value).sqrt() * scale) as u64)
+        .sum();
+    sum as f64 / scale / k as f64
+}
+
+/// The lowest of the ascending `thresholds` with at least `wanted` of
+/// `squared` at or below it, by bisection, with that count.
+#[inline(always)]
+fn lowest_rung_holding(squared: &[f32], thresholds: &[f32; RUNGS.len()], wanted: usize) -> (Option<usize>, usize) {
+    let (mut low, mut high) = (0, RUNGS.len());
+    let mut found = 0;
+    while low < high {
+        let middle = (low + high) / 2;
+        let count = count_within(squared, thresholds[middle]);
+        if count >= wanted {
+            high = middle;
+            found = count;
+        } else {
+            low = middle + 1;
+        }
+    }
+    ((low < RUNGS.len()).then_some(low), found)
+}
+
+/// How many of `squared` are `<= threshold`.
+#[inline(always)]
+fn count_within(squared: &[f32], threshold: f32) -> usize {
+    squared.iter().map(|&value| u32::from(value <= threshold)).sum::<u32>() as usize
+}
+
+/// The values of `squared` that are `<= threshold`, into `near`.
+#[inline(always)]
+fn gather_within(squared: &[f32], threshold: f32, near: &mut Vec<f32>) {
+    near.clear();
+    for block in squared.chunks_exact(LANES) {
+        let block: &[f32; LANES] = block.try_into().expect("a full block");
+        let mut mask = 0u32;
+        for lane in 0..LANES {
+            mask |= u32::from(block[lane] <= threshold) << lane;
+        }
+        while mask != 0 {
+            near.push(block[mask.trailing_zeros() as usize]);
+            mask &= mask - 1;
+        }
+    }
+}
+
+/// The largest of `values` (non-negative; 0 when empty), compared as bits,
+/// which order like the values and compare without branches.
+#[inline(always)]
+fn largest(values: &[f32]) -> f32 {
+    f32::from_bits(values.iter().map(|value| value.to_bits()).max().unwrap_or(0))
+}
+
+/// The position of a largest value of `values` (not empty).
+#[inline(always)]
+fn largest_position(values: &[f32]) -> usize {
+    let largest = largest(values).to_bits();
+    values.iter().position(|value| value.to_bits() == largest).expect("a largest value")
+}
+

@@ -1,0 +1,139 @@
+//! Exact mean distances to the k nearest neighbours on a uniform grid.
+//!
+//! Points are sorted by cell (row-major keys, x fastest), so the 3 x 3 x 3
+//! block of cells around a cell is nine contiguous runs of the sorted arrays.
+//! Every point of a cell is measured against the whole block in one
+//! vectorised pass; its k + 1 smallest distances are exact when the largest
+//! of them is shorter than the distance from the point to the block's faces
+//! (nothing outside can then be nearer). Points for which that cannot be
+//! shown are returned to the caller, who answers them with a k-d tree.
+//!
+//! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
+//! metric and the mean sums their square roots in f64 in ascending order, as
+//! the k-d tree path does, so both give the same bytes for a point.
+
+use crate::parallel;
+
+/// At most 2^18 cells along an axis, so a cell key and its sub-cell fit 64 bits.
+const MAX_CELL_BITS: u32 = 18;
+
+/// Bits of the Morton code that orders points within a cell (8 x 8 x 8 sub-cells).
+const SUB_CELL_BITS: u32 = 9;
+
+/// Points sorted by grid cell, with the occupied cells' keys and ranges.
+pub(crate) struct NeighborGrid {
+    pub(crate) low: [f64; 3],
+    pub(crate) cell_size: f64,
+    pub(crate) dims: [u64; 3],
+    /// Occupied cells' keys, ascending.
+    pub(crate) cell_keys: Vec<u64>,
+    /// Start of each occupied cell in the sorted arrays, then the point count.
+    pub(crate) cell_starts: Vec<u32>,
+    /// The points in cell order.
+    pub(crate) positions: Vec<[f32; 3]>,
+    /// Input index of each sorted point.
+    original: Vec<u32>,
+}
+
+impl NeighborGrid {
+    /// Sorts `points` (at most `u32::MAX`, all finite) into cells of
+    /// `cell_size` (> 0) over their bounding box `low`..`high`, enlarged where
+    /// the cell count would not fit a 64-bit key.
+    pub(crate) fn new(points: &[[f32; 3]], low: [f64; 3], high: [f64; 3], cell_size: f64) -> Self {
+        let extent = (0..3).map(|axis| high[axis] - low[axis]).fold(0.0, f64::max);
+        let cell_size = cell_size.max(extent / f64::from(1u32 << MAX_CELL_BITS)).max(f64::MIN_POSITIVE);
+        let dims = [0, 1, 2].map(|axis| ((high[axis] - low[axis]) / cell_size) as u64 + 1);
+        let indexer = CellIndexer::new(low, cell_size, dims);
+        let sorted = sort_by_cell(points, &indexer);
+        let mut cell_keys = Vec::new();
+        let mut cell_starts = Vec::new();
+        for (position, &(sorting_key, _)) in sorted.iter().enumerate() {
+            let key = sorting_key >> SUB_CELL_BITS;
+            if cell_keys.last() != Some(&key) {
+                cell_keys.push(key);
+                cell_starts.push(position as u32);
+            }
+        }
+        cell_starts.push(sorted.len() as u32);
+        let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
+        drop(sorted);
+        let positions = parallel::map_collect(&original, |&index| points[index as usize]);
+        NeighborGrid {
+            low,
+            cell_size,
+            dims,
+            cell_keys,
+            cell_starts,
+            positions,
+            original,
+        }
+    }
+
+    /// The input index of each point, in cell order.
+    pub(crate) fn original(&self) -> &[u32] {
+        &self.original
+    }
+
+    /// The cell coordinates of an occupied cell's key.
+    pub(crate) fn coordinates(&self, key: u64) -> [u64; 3] {
+        let [nx, ny, _] = self.dims;
+        [key % nx, key / nx % ny, key / (nx * ny)]
+    }
+}
+
+/// `(sorting key, input index)` of every point, in cell order. The pair is
+/// sorted as one `u64` (key above index) where both fit, which sorts twice
+/// as fast as the pairs.
+fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
+    let index_bits = usize::BITS - points.len().leading_zeros();
+    let [nx, ny, nz] = indexer.dims;
+    let key_bits = u64::BITS - (nx * ny * nz).leading_zeros() + SUB_CELL_BITS;
+    if key_bits + index_bits <= u64::BITS {
+        let mut packed = parallel::map_collect_enumerated(points, |index, point| {
+            indexer.key(point) << index_bits | index as u64
+        });
+        parallel::sort_unstable_by_key(&mut packed, |&packed| packed);
+        let index_mask = (1u64 << index_bits) - 1;
+        parallel::map_collect(&packed, |&packed| (packed >> index_bits, (packed & index_mask) as u32))
+    } else {
+        let mut pairs =
+            parallel::map_collect_enumerated(points, |index, point| (indexer.key(point), index as u32));
+        parallel::sort_unstable_by_key(&mut pairs, |&pair| pair);
+        pairs
+    }
+}
+
+/// Maps coordinates to row-major cell keys.
+struct CellIndexer {
+    low: [f64; 3],
+    inverse_size: f64,
+    dims: [u64; 3],
+}
+
+impl CellIndexer {
+    fn new(low: [f64; 3], cell_size: f64, dims: [u64; 3]) -> Self {
+        CellIndexer {
+            low,
+            inverse_size: 1.0 / cell_size,
+            dims,
+        }
+    }
+
+    /// The cell key of `point`, then the Morton code of its sub-cell.
+    fn key(&self, point: &[f32; 3]) -> u64 {
+        let [nx, ny, _] = self.dims;
+        let mut sub_cell = 0;
+        let cell = [0, 1, 2].map(|axis| {
+            let offset = (f64::from(point[axis]) - self.low[axis]) * self.inverse_size;
+            let cell = (offset as u64).min(self.dims[axis] - 1);
+            let eighth = ((offset - cell as f64) * 8.0) as usize & 7;
+            sub_cell |= SPREAD_3[eighth] << axis;
+            cell
+        });
+        ((cell[2] * ny + cell[1]) * nx + cell[0]) << SUB_CELL_BITS | sub_cell
+    }
+}
+
+/// Three bits spread two apart: bit i of the index moves to bit 3i.
+const SPREAD_3: [u64; 8] = [0, 1, 8, 9, 64, 65, 72, 73];
+

@@ -1,0 +1,132 @@
+//! Every point's mean distance to its k nearest other points.
+//!
+//! A grid with cells about the typical k-th neighbour distance answers
+//! nearly every point from the 3 x 3 x 3 cells around it, then from 5 x 5 x
+//! 5; a second, coarser grid sized for the points still pending (isolated
+//! ones) answers those, widening its search while few remain; a `kiddo` k-d
+//! tree answers whatever is left (clouds of very uneven density). Every path
+//! measures the same f32 distances and sums them the same way
+//! ([`nearest_mean::mean_root`]), so a point's mean does not depend on which
+//! path found it, and none depends on the thread count.
+
+use std::num::NonZeroUsize;
+
+use kiddo::leaf_strategy::VecOfArenas;
+use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
+
+use crate::error::{Error, Result};
+use crate::grid_search::{Found, search};
+use crate::nearest_mean;
+use crate::neighbor_grid::NeighborGrid;
+use crate::neighbor_scale::typical_kth_distance;
+use crate::parallel;
+
+/// kiddo's immutable tree with leaves of 16 points rather than its default
+/// 32: 14% faster for 21-nearest queries on a 1M-point scan, measured here.
+pub(crate) type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3, 16>;
+
+/// Cell size of the first grid, in typical k-th neighbour distances.
+const FINE_CELLS: f64 = 1.5;
+
+/// Cell size of the second grid, in the pending points' typical k-th
+/// neighbour distance among themselves (an overestimate).
+const COARSE_CELLS: f64 = 1.5;
+
+/// At most this many pending points are searched ever wider on the coarse
+/// grid; more go to the k-d tree.
+const WIDENING_LIMIT: usize = 1024;
+
+/// The mean distance of each of `points` (finite, more than `k`, inside
+/// `low`..`high`) to its `k` nearest other points.
+pub(crate) fn mean_neighbor_distances(
+    points: &[[f32; 3]],
+    low: [f64; 3],
+    high: [f64; 3],
+    k: usize,
+) -> Result<Vec<f64>> {
+    let t = std::time::Instant::now();
+    let mut means = vec![f64::NAN; points.len()];
+    let fine = NeighborGrid::new(points, low, high, typical_kth_distance(points, k) * FINE_CELLS);
+    eprintln!("fine built {:?}", t.elapsed());
+    let everything: Vec<u32> = (0..points.len() as u32).collect();
+    let pending = settle(&fine, &everything, k, 1, &mut means);
+    eprintln!("r1 {:?} {}", t.elapsed(), pending.len());
+    let pending = settle(&fine, &pending, k, 2, &mut means);
+    eprintln!("r2 {:?} {}", t.elapsed(), pending.len());
+    let mut pending = original_indices(&fine, &pending);
+    drop(fine);
+    if pending.len() > k {
+        let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
+        let coarse =
+            NeighborGrid::new(points, low, high, typical_kth_distance(&sparse, k) * COARSE_CELLS);
+        eprintln!("coarse built {:?}", t.elapsed());
+        let mut queries = grid_positions(&coarse, &pending);
+        let widest = coarse.dims.into_iter().max().unwrap_or(1);
+        let mut radius = 1;
+        while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
+            queries = settle(&coarse, &queries, k, radius, &mut means);
+            eprintln!("coarse r{radius} {:?} {}", t.elapsed(), queries.len());
+            if radius >= widest {
+                break;
+            }
+            radius = if radius < 2 { radius + 1 } else { (radius * 2).min(widest) };
+        }
+        pending = original_indices(&coarse, &queries);
+    }
+    eprintln!("done {:?} {}", t.elapsed(), pending.len());
+    if !pending.is_empty() {
+        answer_with_tree(points, &pending, k, &mut means)?;
+    }
+    Ok(means)
+}
+
+/// Searches `radius` cells around `queries` (positions in `grid`'s order),
+/// records the means found and returns the positions still pending.
+fn settle(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64, means: &mut [f64]) -> Vec<u32> {
+    let mut pending = Vec::new();
+    for found in search(grid, queries, k, radius) {
+        match found {
+            Found::Mean(index, mean) => means[index as usize] = mean,
+            Found::Pending(position) => pending.push(position),
+        }
+    }
+    pending
+}
+
+/// The input indices of `positions` in `grid`'s order, ascending.
+fn original_indices(grid: &NeighborGrid, positions: &[u32]) -> Vec<u32> {
+    let mut indices: Vec<u32> = positions.iter().map(|&position| grid.original()[position as usize]).collect();
+    indices.sort_unstable();
+    indices
+}
+
+/// The positions in `grid`'s order of the input `indices`, ascending.
+fn grid_positions(grid: &NeighborGrid, indices: &[u32]) -> Vec<u32> {
+    let mut is_wanted = vec![false; grid.original().len()];
+    for &index in indices {
+        is_wanted[index as usize] = true;
+    }
+    (0..grid.original().len() as u32)
+        .filter(|&position| is_wanted[grid.original()[position as usize] as usize])
+        .collect()
+}
+
+/// Answers the points at the input `indices` with a k-d tree over all of
+/// `points`.
+fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut [f64]) -> Result<()> {
+    let tree: NeighbourTree = KdTree::new_from_slice(points)
+        .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
+    let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
+    let answers = parallel::map_collect(indices, |&index| {
+        let neighbors = tree
+            .query(&points[index as usize])
+            .nearest_n::<SquaredEuclidean<f32>>(wanted)
+            .execute();
+        let squared: Vec<f32> = neighbors.iter().map(|neighbor| neighbor.distance).collect();
+        nearest_mean::mean_root(&squared, k)
+    });
+    for (&index, mean) in indices.iter().zip(answers) {
+        means[index as usize] = mean;
+    }
+    Ok(())
+}
