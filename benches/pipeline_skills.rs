@@ -77,8 +77,31 @@ fn outliers(c: &mut Criterion) {
         group.bench_with_input(BenchmarkId::new("k 20", &label), &cloud, |b, cloud| {
             b.iter(|| cloud.statistical_outliers(black_box(&params)).unwrap())
         });
+        group.bench_with_input(
+            BenchmarkId::new("reference: kiddo k-d tree, 21 nearest of every point", &label),
+            &cloud,
+            |b, cloud| b.iter(|| kd_tree_mean_distances(cloud, 20)),
+        );
     }
     group.finish();
+}
+
+/// The mean distance of every point to its `k` nearest others with a plain
+/// use of the kiddo k-d tree (default leaves, queries in input order, both
+/// cores): the reference for the grid search.
+fn kd_tree_mean_distances(cloud: &vitreous::PointCloud, k: usize) -> Vec<f64> {
+    use kiddo::{ImmutableKdTree, SquaredEuclidean};
+    use rayon::prelude::*;
+    let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+    let tree: ImmutableKdTree<f32, 3> = ImmutableKdTree::new_from_slice(&points).unwrap();
+    let wanted = std::num::NonZeroUsize::new(k + 1).unwrap();
+    points
+        .par_iter()
+        .map(|point| {
+            let neighbours = tree.query(point).nearest_n::<SquaredEuclidean<f32>>(wanted).execute();
+            neighbours.iter().skip(1).map(|n| f64::from(n.distance).sqrt()).sum::<f64>() / k as f64
+        })
+        .collect()
 }
 
 criterion_group!(benches, segmentation, voxels, outliers);

@@ -9,7 +9,7 @@
 //! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
 //! metric, so a point's answer is the same whichever search finds it.
 
-use crate::nearest_mean::{LANES, Selection, nearest_mean};
+use crate::nearest_mean::{Selection, nearest_mean};
 use crate::neighbor_grid::NeighborGrid;
 use crate::parallel;
 use crate::simd::{Kernel, dispatch};
@@ -80,11 +80,11 @@ impl Kernel for SearchTask<'_> {
             let own = position_cell(grid, cell, position);
             if cell != Some(own) {
                 cell = Some(own);
-                let coordinates = grid.coordinates(grid.cell_keys[own]);
+                let coordinates = grid.cell_coordinates(grid.cell_keys[own]);
                 gather_block(grid, coordinates, self.radius, &mut cursors, &mut scratch);
                 faces = block_faces(grid, coordinates, self.radius);
             }
-            let query = grid.positions[position as usize];
+            let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
             match mean_distance(query, &faces, reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
                     found.push(Found::Mean(grid.original()[position as usize], mean));
@@ -136,11 +136,10 @@ fn gather_block(
             cursors[row] = Some(at);
             let end = advance(&grid.cell_keys, Some(at), row_start + high_x + 1);
             let points = grid.cell_starts[at] as usize..grid.cell_starts[end] as usize;
-            for point in &grid.positions[points] {
-                scratch.xs.push(point[0]);
-                scratch.ys.push(point[1]);
-                scratch.zs.push(point[2]);
-            }
+            let [xs, ys, zs] = &grid.coordinates;
+            scratch.xs.extend_from_slice(&xs[points.clone()]);
+            scratch.ys.extend_from_slice(&ys[points.clone()]);
+            scratch.zs.extend_from_slice(&zs[points]);
         }
     }
 }
@@ -201,17 +200,15 @@ fn mean_distance(
         })
         .fold(f64::INFINITY, f64::min);
     let limit = below_f32(inside * inside * (1.0 - FACE_MARGIN));
-    scratch.squared.clear();
-    scratch.squared.extend(
-        scratch.xs.iter().zip(&scratch.ys).zip(&scratch.zs).map(|((&x, &y), &z)| {
-            let dx = x - query[0];
-            let dy = y - query[1];
-            let dz = z - query[2];
-            dx * dx + dy * dy + dz * dz
-        }),
-    );
-    let padded = scratch.squared.len().next_multiple_of(LANES);
-    scratch.squared.resize(padded, f32::INFINITY);
+    let count = scratch.xs.len();
+    scratch.squared.resize(count, 0.0);
+    let (xs, ys, zs) = (&scratch.xs[..count], &scratch.ys[..count], &scratch.zs[..count]);
+    for (candidate, squared) in scratch.squared[..count].iter_mut().enumerate() {
+        let dx = xs[candidate] - query[0];
+        let dy = ys[candidate] - query[1];
+        let dz = zs[candidate] - query[2];
+        *squared = dx * dx + dy * dy + dz * dz;
+    }
     nearest_mean(&scratch.squared, limit, reach, k, &mut scratch.selection)
 }
 
@@ -221,5 +218,9 @@ fn below_f32(value: f64) -> f32 {
         return f32::MAX;
     }
     let rounded = value as f32;
-    if f64::from(rounded) > value { rounded.next_down() } else { rounded }
+    if f64::from(rounded) > value {
+        rounded.next_down()
+    } else {
+        rounded
+    }
 }

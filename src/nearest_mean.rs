@@ -9,10 +9,6 @@
 //! on the order the candidates came in. Sorting a few dozen values per point
 //! took longer than measuring all the distances.
 
-/// Values counted at a time; candidate buffers are padded to a multiple of
-/// it with `f32::INFINITY`.
-pub(crate) const LANES: usize = 16;
-
 /// The thresholds tried at once, as multiples of a guessed squared reach.
 const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];
 
@@ -29,8 +25,7 @@ pub(crate) struct Selection {
     near: Vec<f32>,
 }
 
-/// The mean root of the `k + 1` smallest of `squared` (padded, see
-/// [`LANES`]) when all of them are `<= limit`, with the largest of them:
+/// The mean root of the `k + 1` smallest of `squared` when all of them are `<= limit`, with the largest of them:
 /// the query's mean distance to its `k` nearest other points (its own zero
 /// is among the smallest) and its squared reach. `None` when fewer than
 /// `k + 1` values are `<= limit`.
@@ -46,29 +41,29 @@ pub(crate) fn nearest_mean(
     selection: &mut Selection,
 ) -> Option<(f64, f32)> {
     let wanted = k + 1;
+    let near = &mut selection.near;
     let mut base = guess.map_or(limit, |guess| guess.min(limit));
-    let mut threshold = None;
+    let mut cut = (base * RUNGS[RUNGS.len() - 1]).min(limit);
+    keep_within(squared, cut, near);
+    if near.len() < wanted && cut < limit {
+        cut = limit;
+        base = limit / RUNGS[RUNGS.len() - 1];
+        keep_within(squared, cut, near);
+    }
+    if near.len() < wanted {
+        return None;
+    }
     for _ in 0..MAX_ROUNDS {
-        let thresholds = RUNGS.map(|factor| (base * factor).min(limit));
-        let (rung, count) = lowest_rung_holding(squared, &thresholds, wanted);
-        match rung {
-            Some(0) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
-            Some(rung) => {
-                threshold = Some(thresholds[rung]);
+        let thresholds = RUNGS.map(|factor| (base * factor).min(cut));
+        match lowest_rung_holding(near, &thresholds, wanted) {
+            (Some(0), count) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
+            (Some(rung), _) => {
+                retain_within(near, thresholds[rung]);
                 break;
             }
-            None if thresholds[RUNGS.len() - 1] >= limit => return None,
-            None if base > 0.0 => base *= RUNGS[RUNGS.len() - 1] / RUNGS[0],
-            None => base = limit / 1024.0,
+            (None, _) => break,
         }
     }
-    let threshold = match threshold {
-        Some(threshold) => threshold,
-        None if count_within(squared, limit) >= wanted => limit,
-        None => return None,
-    };
-    let near = &mut selection.near;
-    gather_within(squared, threshold, near);
     if near.len() - wanted > MAX_EXCESS {
         near.select_nth_unstable_by(k, f32::total_cmp);
         near.truncate(wanted);
@@ -105,7 +100,11 @@ pub(crate) fn mean_root(squared: &[f32], k: usize) -> f64 {
 /// The lowest of the ascending `thresholds` with at least `wanted` of
 /// `squared` at or below it, by bisection, with that count.
 #[inline(always)]
-fn lowest_rung_holding(squared: &[f32], thresholds: &[f32; RUNGS.len()], wanted: usize) -> (Option<usize>, usize) {
+fn lowest_rung_holding(
+    squared: &[f32],
+    thresholds: &[f32; RUNGS.len()],
+    wanted: usize,
+) -> (Option<usize>, usize) {
     let (mut low, mut high) = (0, RUNGS.len());
     let mut found = 0;
     while low < high {
@@ -124,24 +123,37 @@ fn lowest_rung_holding(squared: &[f32], thresholds: &[f32; RUNGS.len()], wanted:
 /// How many of `squared` are `<= threshold`.
 #[inline(always)]
 fn count_within(squared: &[f32], threshold: f32) -> usize {
-    squared.iter().map(|&value| u32::from(value <= threshold)).sum::<u32>() as usize
+    squared
+        .iter()
+        .map(|&value| u32::from(value <= threshold))
+        .sum::<u32>() as usize
 }
 
-/// The values of `squared` that are `<= threshold`, into `near`.
+/// The values of `squared` that are `<= threshold`, into `near`, copied
+/// without branches.
 #[inline(always)]
-fn gather_within(squared: &[f32], threshold: f32, near: &mut Vec<f32>) {
+fn keep_within(squared: &[f32], threshold: f32, near: &mut Vec<f32>) {
     near.clear();
-    for block in squared.chunks_exact(LANES) {
-        let block: &[f32; LANES] = block.try_into().expect("a full block");
-        let mut mask = 0u32;
-        for lane in 0..LANES {
-            mask |= u32::from(block[lane] <= threshold) << lane;
-        }
-        while mask != 0 {
-            near.push(block[mask.trailing_zeros() as usize]);
-            mask &= mask - 1;
-        }
+    near.resize(squared.len(), 0.0);
+    let mut kept = 0;
+    for &value in squared {
+        near[kept] = value;
+        kept += usize::from(value <= threshold);
     }
+    near.truncate(kept);
+}
+
+/// Keeps the values of `near` that are `<= threshold`, in place, without
+/// branches.
+#[inline(always)]
+fn retain_within(near: &mut Vec<f32>, threshold: f32) {
+    let mut kept = 0;
+    for position in 0..near.len() {
+        let value = near[position];
+        near[kept] = value;
+        kept += usize::from(value <= threshold);
+    }
+    near.truncate(kept);
 }
 
 /// The largest of `values` (non-negative; 0 when empty), compared as bits,
@@ -155,6 +167,8 @@ fn largest(values: &[f32]) -> f32 {
 #[inline(always)]
 fn largest_position(values: &[f32]) -> usize {
     let largest = largest(values).to_bits();
-    values.iter().position(|value| value.to_bits() == largest).expect("a largest value")
+    values
+        .iter()
+        .position(|value| value.to_bits() == largest)
+        .expect("a largest value")
 }
-

@@ -1,16 +1,10 @@
-//! Exact mean distances to the k nearest neighbours on a uniform grid.
+//! Points sorted into a uniform grid of cubic cells, for the k-nearest
+//! search of [`crate::grid_search`].
 //!
-//! Points are sorted by cell (row-major keys, x fastest), so the 3 x 3 x 3
-//! block of cells around a cell is nine contiguous runs of the sorted arrays.
-//! Every point of a cell is measured against the whole block in one
-//! vectorised pass; its k + 1 smallest distances are exact when the largest
-//! of them is shorter than the distance from the point to the block's faces
-//! (nothing outside can then be nearer). Points for which that cannot be
-//! shown are returned to the caller, who answers them with a k-d tree.
-//!
-//! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
-//! metric and the mean sums their square roots in f64 in ascending order, as
-//! the k-d tree path does, so both give the same bytes for a point.
+//! Cell keys are row-major (x fastest), so the cells of a block that share
+//! a y and a z are one contiguous run of the sorted points. Within a cell,
+//! points follow the Morton order of 8 x 8 x 8 sub-cells, so consecutive
+//! queries are close and each one's reach is a good guess for the next.
 
 use crate::parallel;
 
@@ -29,8 +23,8 @@ pub(crate) struct NeighborGrid {
     pub(crate) cell_keys: Vec<u64>,
     /// Start of each occupied cell in the sorted arrays, then the point count.
     pub(crate) cell_starts: Vec<u32>,
-    /// The points in cell order.
-    pub(crate) positions: Vec<[f32; 3]>,
+    /// The points' x, y and z coordinates, each in cell order.
+    pub(crate) coordinates: [Vec<f32>; 3],
     /// Input index of each sorted point.
     original: Vec<u32>,
 }
@@ -41,7 +35,9 @@ impl NeighborGrid {
     /// the cell count would not fit a 64-bit key.
     pub(crate) fn new(points: &[[f32; 3]], low: [f64; 3], high: [f64; 3], cell_size: f64) -> Self {
         let extent = (0..3).map(|axis| high[axis] - low[axis]).fold(0.0, f64::max);
-        let cell_size = cell_size.max(extent / f64::from(1u32 << MAX_CELL_BITS)).max(f64::MIN_POSITIVE);
+        let cell_size = cell_size
+            .max(extent / f64::from(1u32 << MAX_CELL_BITS))
+            .max(f64::MIN_POSITIVE);
         let dims = [0, 1, 2].map(|axis| ((high[axis] - low[axis]) / cell_size) as u64 + 1);
         let indexer = CellIndexer::new(low, cell_size, dims);
         let sorted = sort_by_cell(points, &indexer);
@@ -57,14 +53,15 @@ impl NeighborGrid {
         cell_starts.push(sorted.len() as u32);
         let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
         drop(sorted);
-        let positions = parallel::map_collect(&original, |&index| points[index as usize]);
+        let axis = |axis: usize| parallel::map_collect(&original, |&index| points[index as usize][axis]);
+        let coordinates = [axis(0), axis(1), axis(2)];
         NeighborGrid {
             low,
             cell_size,
             dims,
             cell_keys,
             cell_starts,
-            positions,
+            coordinates,
             original,
         }
     }
@@ -75,7 +72,7 @@ impl NeighborGrid {
     }
 
     /// The cell coordinates of an occupied cell's key.
-    pub(crate) fn coordinates(&self, key: u64) -> [u64; 3] {
+    pub(crate) fn cell_coordinates(&self, key: u64) -> [u64; 3] {
         let [nx, ny, _] = self.dims;
         [key % nx, key / nx % ny, key / (nx * ny)]
     }
@@ -94,7 +91,9 @@ fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
         });
         parallel::sort_unstable_by_key(&mut packed, |&packed| packed);
         let index_mask = (1u64 << index_bits) - 1;
-        parallel::map_collect(&packed, |&packed| (packed >> index_bits, (packed & index_mask) as u32))
+        parallel::map_collect(&packed, |&packed| {
+            (packed >> index_bits, (packed & index_mask) as u32)
+        })
     } else {
         let mut pairs =
             parallel::map_collect_enumerated(points, |index, point| (indexer.key(point), index as u32));
@@ -136,4 +135,3 @@ impl CellIndexer {
 
 /// Three bits spread two apart: bit i of the index moves to bit 3i.
 const SPREAD_3: [u64; 8] = [0, 1, 8, 9, 64, 65, 72, 73];
-

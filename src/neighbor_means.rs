@@ -44,36 +44,40 @@ pub(crate) fn mean_neighbor_distances(
     high: [f64; 3],
     k: usize,
 ) -> Result<Vec<f64>> {
-    let t = std::time::Instant::now();
     let mut means = vec![f64::NAN; points.len()];
-    let fine = NeighborGrid::new(points, low, high, typical_kth_distance(points, k) * FINE_CELLS);
-    eprintln!("fine built {:?}", t.elapsed());
+    let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
+    let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
     let pending = settle(&fine, &everything, k, 1, &mut means);
-    eprintln!("r1 {:?} {}", t.elapsed(), pending.len());
     let pending = settle(&fine, &pending, k, 2, &mut means);
-    eprintln!("r2 {:?} {}", t.elapsed(), pending.len());
-    let mut pending = original_indices(&fine, &pending);
+    let pending = original_indices(&fine, &pending);
     drop(fine);
-    if pending.len() > k {
-        let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
-        let coarse =
-            NeighborGrid::new(points, low, high, typical_kth_distance(&sparse, k) * COARSE_CELLS);
-        eprintln!("coarse built {:?}", t.elapsed());
-        let mut queries = grid_positions(&coarse, &pending);
-        let widest = coarse.dims.into_iter().max().unwrap_or(1);
-        let mut radius = 1;
-        while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
-            queries = settle(&coarse, &queries, k, radius, &mut means);
-            eprintln!("coarse r{radius} {:?} {}", t.elapsed(), queries.len());
-            if radius >= widest {
-                break;
-            }
-            radius = if radius < 2 { radius + 1 } else { (radius * 2).min(widest) };
-        }
-        pending = original_indices(&coarse, &queries);
+    if pending.is_empty() {
+        return Ok(means);
     }
-    eprintln!("done {:?} {}", t.elapsed(), pending.len());
+    let coarse_size = if pending.len() > k {
+        let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
+        typical_kth_distance(&sparse, k) * COARSE_CELLS
+    } else {
+        fine_size * 4.0
+    };
+    let coarse = NeighborGrid::new(points, low, high, coarse_size);
+    let mut queries = grid_positions(&coarse, &pending);
+    let widest = coarse.dims.into_iter().max().unwrap_or(1);
+    let mut radius = 1;
+    while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
+        queries = settle(&coarse, &queries, k, radius, &mut means);
+        if radius >= widest {
+            break;
+        }
+        radius = if radius < 2 {
+            radius + 1
+        } else {
+            (radius * 2).min(widest)
+        };
+    }
+    let pending = original_indices(&coarse, &queries);
+    drop(coarse);
     if !pending.is_empty() {
         answer_with_tree(points, &pending, k, &mut means)?;
     }
@@ -95,7 +99,10 @@ fn settle(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64, means: &m
 
 /// The input indices of `positions` in `grid`'s order, ascending.
 fn original_indices(grid: &NeighborGrid, positions: &[u32]) -> Vec<u32> {
-    let mut indices: Vec<u32> = positions.iter().map(|&position| grid.original()[position as usize]).collect();
+    let mut indices: Vec<u32> = positions
+        .iter()
+        .map(|&position| grid.original()[position as usize])
+        .collect();
     indices.sort_unstable();
     indices
 }
@@ -129,4 +136,103 @@ fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut 
         means[index as usize] = mean;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// Every point's mean by sorting its f32 squared distances to all points.
+    fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {
+        points
+            .iter()
+            .map(|query| {
+                let mut squared: Vec<f32> = points
+                    .iter()
+                    .map(|point| {
+                        let [dx, dy, dz] = [0, 1, 2].map(|axis| point[axis] - query[axis]);
+                        dx * dx + dy * dy + dz * dz
+                    })
+                    .collect();
+                squared.sort_by(f32::total_cmp);
+                nearest_mean::mean_root(&squared[..=k], k)
+            })
+            .collect()
+    }
+
+    fn bounds(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
+        let low = [0, 1, 2].map(|axis| {
+            points
+                .iter()
+                .map(|p| f64::from(p[axis]))
+                .fold(f64::INFINITY, f64::min)
+        });
+        let high = [0, 1, 2].map(|axis| {
+            points
+                .iter()
+                .map(|p| f64::from(p[axis]))
+                .fold(f64::NEG_INFINITY, f64::max)
+        });
+        (low, high)
+    }
+
+    /// A dense patch, a sparse halo a hundred times wider, and exact
+    /// duplicates: the fine grid, its wider blocks, the coarse grid and its
+    /// widening all get work.
+    fn uneven_cloud() -> impl Strategy<Value = Vec<[f32; 3]>> {
+        (
+            prop::collection::vec(prop::array::uniform3(-1.0f32..1.0), 200..700),
+            prop::collection::vec(prop::array::uniform3(-100.0f32..100.0), 0..60),
+            0usize..30,
+        )
+            .prop_map(|(mut dense, sparse, duplicates)| {
+                for index in 0..duplicates.min(dense.len()) {
+                    let copy = dense[index * 7 % dense.len()];
+                    dense.push(copy);
+                }
+                dense.extend(sparse);
+                dense
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        #[test]
+        fn grid_means_are_the_brute_force_means_bit_for_bit(points in uneven_cloud(), k in 1usize..24) {
+            prop_assume!(points.len() > k);
+            let (low, high) = bounds(&points);
+            let means = mean_neighbor_distances(&points, low, high, k).unwrap();
+            let expected = brute_force(&points, k);
+            for (index, (mean, expected)) in means.iter().zip(&expected).enumerate() {
+                prop_assert_eq!(mean.to_bits(), expected.to_bits(), "point {}: {} against {}", index, mean, expected);
+            }
+        }
+
+        #[test]
+        fn tree_means_are_the_brute_force_means_bit_for_bit(points in uneven_cloud(), k in 1usize..24) {
+            prop_assume!(points.len() > k);
+            let mut means = vec![f64::NAN; points.len()];
+            let every: Vec<u32> = (0..points.len() as u32).collect();
+            answer_with_tree(&points, &every, k, &mut means).unwrap();
+            let expected = brute_force(&points, k);
+            for (mean, expected) in means.iter().zip(&expected) {
+                prop_assert_eq!(mean.to_bits(), expected.to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn a_cloud_of_one_repeated_point_has_zero_means() {
+        let points = vec![[3.5f32, -2.0, 7.25]; 40];
+        let (low, high) = bounds(&points);
+        assert!(
+            mean_neighbor_distances(&points, low, high, 5)
+                .unwrap()
+                .iter()
+                .all(|&mean| mean == 0.0)
+        );
+    }
 }

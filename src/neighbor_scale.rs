@@ -49,7 +49,10 @@ fn median_kth_distance(points: &[[f32; 3]], size: usize, k: usize) -> f64 {
     let mut distances: Vec<f64> = (0..size)
         .step_by(query_stride)
         .map(|i| {
-            let neighbors = tree.query(&sample[i]).nearest_n::<SquaredEuclidean<f32>>(wanted).execute();
+            let neighbors = tree
+                .query(&sample[i])
+                .nearest_n::<SquaredEuclidean<f32>>(wanted)
+                .execute();
             neighbors.last().map_or(0.0, |n| f64::from(n.distance).sqrt())
         })
         .collect();

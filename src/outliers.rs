@@ -64,8 +64,11 @@ impl PointCloud {
     /// Which points statistical outlier removal keeps and which it removes.
     ///
     /// For each point, the mean Euclidean (not squared) distance to its
-    /// `num_neighbors` nearest other points is found with a k-d tree (a
-    /// point's exact duplicates count as neighbours at distance 0). With `m`
+    /// `num_neighbors` nearest other points is found exactly on uniform grids
+    /// (a k-d tree takes the rare points they cannot settle; a point's exact
+    /// duplicates count as neighbours at distance 0), and the distances are
+    /// summed in exact fixed point, so the result does not depend on the
+    /// search path or the thread count. With `m`
     /// and `s` the mean and the **sample** standard deviation (divisor
     /// `n - 1`, as PCL) of those means, points whose mean distance is
     /// `<= m + standard_deviation_ratio * s` are kept. Distances are computed
@@ -155,4 +158,3 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f6
     let centred_high = [0, 1, 2].map(|axis| high[axis] - centroid[axis]);
     neighbor_means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
 }
-
