@@ -78,14 +78,19 @@ impl NeighborGrid {
     }
 }
 
-/// `(sorting key, input index)` of every point, in cell order. The pair is
-/// sorted as one `u64` (key above index) where both fit, which sorts twice
-/// as fast as the pairs.
+/// `(sorting key, input index)` of every point, in cell order. A grid with
+/// no more cells than points is sorted by counting (points of a cell in
+/// input order, sub-cells ignored); otherwise the pair is sorted as one
+/// `u64` (key above index) where both fit, which sorts twice as fast as the
+/// pairs.
 fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
     let index_bits = usize::BITS - points.len().leading_zeros();
     let [nx, ny, nz] = indexer.dims;
-    let key_bits = u64::BITS - (nx * ny * nz).leading_zeros() + SUB_CELL_BITS;
-    if key_bits + index_bits <= u64::BITS {
+    let cells = nx * ny * nz;
+    let key_bits = u64::BITS - cells.leading_zeros() + SUB_CELL_BITS;
+    if cells <= points.len() as u64 {
+        count_by_cell(points, indexer, cells as usize)
+    } else if key_bits + index_bits <= u64::BITS {
         let mut packed = parallel::map_collect_enumerated(points, |index, point| {
             indexer.key(point) << index_bits | index as u64
         });
@@ -100,6 +105,25 @@ fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
         parallel::sort_unstable_by_key(&mut pairs, |&pair| pair);
         pairs
     }
+}
+
+/// [`sort_by_cell`] for a grid of at most as many cells as points.
+fn count_by_cell(points: &[[f32; 3]], indexer: &CellIndexer, cells: usize) -> Vec<(u64, u32)> {
+    let keys = parallel::map_collect(points, |point| indexer.key(point) >> SUB_CELL_BITS);
+    let mut next = vec![0u32; cells + 1];
+    for &key in &keys {
+        next[key as usize + 1] += 1;
+    }
+    for cell in 1..=cells {
+        next[cell] += next[cell - 1];
+    }
+    let mut sorted = vec![(0, 0); points.len()];
+    for (index, &key) in keys.iter().enumerate() {
+        let slot = &mut next[key as usize];
+        sorted[*slot as usize] = (key << SUB_CELL_BITS, index as u32);
+        *slot += 1;
+    }
+    sorted
 }
 
 /// Maps coordinates to row-major cell keys.

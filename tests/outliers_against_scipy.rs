@@ -1,0 +1,116 @@
+//! Statistical outlier removal against scipy's k-d tree on the real scans in
+//! `../shared/data/real/` (the issue: at 1M points PCL and scipy agree).
+//! `.ci/run` installs scipy, so under CI this test must run; elsewhere it
+//! skips with a message when Python or scipy is missing.
+
+use std::process::Command;
+
+use vitreous::{OutlierRemoval, PointCloud};
+
+fn scipy_available() -> bool {
+    let found = Command::new("python3")
+        .args(["-c", "import scipy.spatial, numpy"])
+        .status()
+        .is_ok_and(|status| status.success());
+    assert!(
+        found || std::env::var_os("CI").is_none(),
+        "CI must have python3 with scipy"
+    );
+    if !found {
+        eprintln!("skipping: python3 with scipy is not available (pip install scipy)");
+    }
+    found
+}
+
+/// scipy's mean distance of every point and its limit, for `cloud`.
+fn scipy_means(cloud: &PointCloud, k: usize, ratio: f64) -> (Vec<f64>, f64) {
+    let dir = tempfile::tempdir().unwrap();
+    let points = dir.path().join("points.f32");
+    let means = dir.path().join("means.f64");
+    let bytes: Vec<u8> = cloud
+        .positions()
+        .iter()
+        .flat_map(|p| [p.x, p.y, p.z])
+        .flat_map(f32::to_le_bytes)
+        .collect();
+    std::fs::write(&points, bytes).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/scipy_outliers.py");
+    let output = Command::new("python3")
+        .arg(script)
+        .arg(&points)
+        .arg(k.to_string())
+        .arg(ratio.to_string())
+        .arg(&means)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let limit: f64 = String::from_utf8(output.stdout).unwrap().trim().parse().unwrap();
+    let means = std::fs::read(&means)
+        .unwrap()
+        .chunks_exact(8)
+        .map(|bytes| f64::from_le_bytes(bytes.try_into().unwrap()))
+        .collect();
+    (means, limit)
+}
+
+/// Checks that vitreous keeps exactly the points scipy keeps, but for points
+/// whose scipy mean is within 1e-5 of the limit (f32 against f64 distances).
+fn assert_kept_as_scipy(name: &str, cloud: &PointCloud, k: usize, ratio: f64) {
+    let split = cloud
+        .statistical_outliers(&OutlierRemoval::new(k, ratio))
+        .unwrap();
+    let (means, limit) = scipy_means(cloud, k, ratio);
+    let mut kept = vec![false; cloud.len()];
+    for &index in &split.kept {
+        kept[index] = true;
+    }
+    let mut borderline = 0;
+    for (index, &mean) in means.iter().enumerate() {
+        if (mean - limit).abs() <= 1e-5 * limit {
+            borderline += 1;
+            continue;
+        }
+        assert_eq!(
+            kept[index],
+            mean <= limit,
+            "{name}, k {k}: point {index} (scipy mean {mean}, limit {limit})"
+        );
+    }
+    assert!(
+        borderline * 1000 <= cloud.len(),
+        "{name}: {borderline} points at the limit"
+    );
+    assert!(!split.removed.is_empty(), "{name}: outliers at ratio {ratio}");
+}
+
+#[test]
+fn kept_sets_match_scipy_on_real_scans() {
+    if !scipy_available() {
+        return;
+    }
+    let scans = [
+        "open3d/frag_115.ply",
+        "stanford_bunny/bun000.ply",
+        "lidar/small_gicp_source.ply",
+    ];
+    for scan in scans {
+        let path = format!("{}/../shared/data/real/{scan}", env!("CARGO_MANIFEST_DIR"));
+        let cloud = vitreous::io::load_point_cloud(&path).unwrap();
+        for (k, ratio) in [(20, 2.0), (8, 1.0)] {
+            assert_kept_as_scipy(scan, &cloud, k, ratio);
+        }
+    }
+}
+
+#[test]
+fn kept_set_matches_scipy_at_a_million_points() {
+    if !scipy_available() {
+        return;
+    }
+    let scene = vitreous::synthetic::tabletop_cans(1_000_000, 2);
+    assert_kept_as_scipy("tabletop scene", &scene, 20, 2.0);
+}
