@@ -9,6 +9,7 @@
 //! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
 //! metric, so a point's answer is the same whichever search finds it.
 
+use crate::near_candidates::Candidates;
 use crate::nearest_mean::{Selection, nearest_mean};
 use crate::neighbor_grid::NeighborGrid;
 use crate::parallel;
@@ -32,7 +33,16 @@ pub(crate) enum Found {
 
 /// Searches `radius` cells around the cells of `queries` (positions in cell
 /// order, ascending) for each one's `k` nearest other points.
-pub(crate) fn search(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64) -> Vec<Found> {
+///
+/// `vectorised` lets the distances use AVX-512 where this CPU has it; the
+/// answers are the same either way.
+pub(crate) fn search(
+    grid: &NeighborGrid,
+    queries: &[u32],
+    k: usize,
+    radius: u64,
+    vectorised: bool,
+) -> Vec<Found> {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let found = parallel::map_parts(tasks, |_, queries| {
         dispatch(SearchTask {
@@ -40,6 +50,7 @@ pub(crate) fn search(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64
             queries,
             k,
             radius,
+            vectorised,
         })
     });
     found.into_iter().flatten().collect()
@@ -51,15 +62,12 @@ struct SearchTask<'a> {
     queries: &'a [u32],
     k: usize,
     radius: u64,
+    vectorised: bool,
 }
 
 /// Reusable buffers of one task.
-#[derive(Default)]
 struct Scratch {
-    xs: Vec<f32>,
-    ys: Vec<f32>,
-    zs: Vec<f32>,
-    squared: Vec<f32>,
+    candidates: Candidates,
     selection: Selection,
 }
 
@@ -71,7 +79,10 @@ impl Kernel for SearchTask<'_> {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
-        let mut scratch = Scratch::default();
+        let mut scratch = Scratch {
+            candidates: Candidates::new(self.vectorised),
+            selection: Selection::default(),
+        };
         let mut found = Vec::with_capacity(self.queries.len());
         let mut reach = None;
         let mut cell = None::<usize>;
@@ -122,9 +133,7 @@ fn gather_block(
     scratch: &mut Scratch,
 ) {
     let [nx, ny, nz] = grid.dims;
-    scratch.xs.clear();
-    scratch.ys.clear();
-    scratch.zs.clear();
+    scratch.candidates.clear();
     let low_x = coordinates[0].saturating_sub(radius);
     let high_x = (coordinates[0] + radius).min(nx - 1);
     let side = 2 * radius + 1;
@@ -137,11 +146,12 @@ fn gather_block(
             let end = advance(&grid.cell_keys, Some(at), row_start + high_x + 1);
             let points = grid.cell_starts[at] as usize..grid.cell_starts[end] as usize;
             let [xs, ys, zs] = &grid.coordinates;
-            scratch.xs.extend_from_slice(&xs[points.clone()]);
-            scratch.ys.extend_from_slice(&ys[points.clone()]);
-            scratch.zs.extend_from_slice(&zs[points]);
+            scratch
+                .candidates
+                .extend(&xs[points.clone()], &ys[points.clone()], &zs[points]);
         }
     }
+    scratch.candidates.seal();
 }
 
 /// The first position at or after `from` (the start when `None`) of the
@@ -200,16 +210,14 @@ fn mean_distance(
         })
         .fold(f64::INFINITY, f64::min);
     let limit = below_f32(inside * inside * (1.0 - FACE_MARGIN));
-    let count = scratch.xs.len();
-    scratch.squared.resize(count, 0.0);
-    let (xs, ys, zs) = (&scratch.xs[..count], &scratch.ys[..count], &scratch.zs[..count]);
-    for (candidate, squared) in scratch.squared[..count].iter_mut().enumerate() {
-        let dx = xs[candidate] - query[0];
-        let dy = ys[candidate] - query[1];
-        let dz = zs[candidate] - query[2];
-        *squared = dx * dx + dy * dy + dz * dz;
-    }
-    nearest_mean(&scratch.squared, limit, reach, k, &mut scratch.selection)
+    nearest_mean(
+        &scratch.candidates,
+        query,
+        limit,
+        reach,
+        k,
+        &mut scratch.selection,
+    )
 }
 
 /// The largest f32 not above `value` (non-negative).

@@ -95,6 +95,7 @@ mod footprint;
 mod grid_search;
 mod interop;
 pub mod io;
+mod near_candidates;
 mod nearest_mean;
 mod neighbor_grid;
 mod neighbor_means;

@@ -1,13 +1,15 @@
 //! The k + 1 smallest of a point's squared candidate distances, and their
 //! mean root, without sorting.
 //!
-//! A point's candidates (a few dozen to a few hundred f32 squared
-//! distances) are counted against eight thresholds at once in one
-//! vectorised pass; the lowest threshold that holds k + 1 of them is kept,
-//! the few extra values below it are dropped from the top, and the roots of
-//! the rest are summed in fixed point, exactly, so the mean does not depend
-//! on the order the candidates came in. Sorting a few dozen values per point
-//! took longer than measuring all the distances.
+//! The candidates within a guessed reach are packed first (see
+//! [`Candidates::within`]); eight thresholds up to that reach are then
+//! bisected for the lowest holding k + 1 of them, the few extra values
+//! below it are dropped from the top, and the roots of the rest are summed
+//! in fixed point, exactly, so the mean does not depend on the order the
+//! candidates came in. Sorting a few dozen values per point took longer
+//! than measuring all the distances.
+
+use crate::near_candidates::Candidates;
 
 /// The thresholds tried at once, as multiples of a guessed squared reach.
 const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];
@@ -25,7 +27,8 @@ pub(crate) struct Selection {
     near: Vec<f32>,
 }
 
-/// The mean root of the `k + 1` smallest of `squared` when all of them are `<= limit`, with the largest of them:
+/// The mean root of the `k + 1` smallest squared distances from `query` to
+/// the `candidates` when all of them are `<= limit`, with the largest of them:
 /// the query's mean distance to its `k` nearest other points (its own zero
 /// is among the smallest) and its squared reach. `None` when fewer than
 /// `k + 1` values are `<= limit`.
@@ -34,7 +37,8 @@ pub(crate) struct Selection {
 /// query's; it only sets the speed.
 #[inline(always)]
 pub(crate) fn nearest_mean(
-    squared: &[f32],
+    candidates: &Candidates,
+    query: [f32; 3],
     limit: f32,
     guess: Option<f32>,
     k: usize,
@@ -44,11 +48,11 @@ pub(crate) fn nearest_mean(
     let near = &mut selection.near;
     let mut base = guess.map_or(limit, |guess| guess.min(limit));
     let mut cut = (base * RUNGS[RUNGS.len() - 1]).min(limit);
-    keep_within(squared, cut, near);
+    candidates.within(query, cut, near);
     if near.len() < wanted && cut < limit {
         cut = limit;
         base = limit / RUNGS[RUNGS.len() - 1];
-        keep_within(squared, cut, near);
+        candidates.within(query, cut, near);
     }
     if near.len() < wanted {
         return None;
@@ -127,20 +131,6 @@ fn count_within(squared: &[f32], threshold: f32) -> usize {
         .iter()
         .map(|&value| u32::from(value <= threshold))
         .sum::<u32>() as usize
-}
-
-/// The values of `squared` that are `<= threshold`, into `near`, copied
-/// without branches.
-#[inline(always)]
-fn keep_within(squared: &[f32], threshold: f32, near: &mut Vec<f32>) {
-    near.clear();
-    near.resize(squared.len(), 0.0);
-    let mut kept = 0;
-    for &value in squared {
-        near[kept] = value;
-        kept += usize::from(value <= threshold);
-    }
-    near.truncate(kept);
 }
 
 /// Keeps the values of `near` that are `<= threshold`, in place, without

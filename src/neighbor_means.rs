@@ -88,7 +88,7 @@ pub(crate) fn mean_neighbor_distances(
 /// records the means found and returns the positions still pending.
 fn settle(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64, means: &mut [f64]) -> Vec<u32> {
     let mut pending = Vec::new();
-    for found in search(grid, queries, k, radius) {
+    for found in search(grid, queries, k, radius, true) {
         match found {
             Found::Mean(index, mean) => means[index as usize] = mean,
             Found::Pending(position) => pending.push(position),
