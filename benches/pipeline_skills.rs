@@ -98,8 +98,16 @@ fn kd_tree_mean_distances(cloud: &vitreous::PointCloud, k: usize) -> Vec<f64> {
     points
         .par_iter()
         .map(|point| {
-            let neighbours = tree.query(point).nearest_n::<SquaredEuclidean<f32>>(wanted).execute();
-            neighbours.iter().skip(1).map(|n| f64::from(n.distance).sqrt()).sum::<f64>() / k as f64
+            let neighbours = tree
+                .query(point)
+                .nearest_n::<SquaredEuclidean<f32>>(wanted)
+                .execute();
+            neighbours
+                .iter()
+                .skip(1)
+                .map(|n| f64::from(n.distance).sqrt())
+                .sum::<f64>()
+                / k as f64
         })
         .collect()
 }

@@ -121,6 +121,7 @@ mod simd;
 mod skills;
 pub mod synthetic;
 mod voxel;
+mod wide;
 
 pub use cloud::{CloudParts, PointCloud};
 pub use error::{Error, Result};

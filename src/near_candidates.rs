@@ -1,24 +1,15 @@
-//! The candidates of a grid block, and the squared distances from a query to
-//! those of them within a threshold.
-//!
-//! With AVX-512 (found at run time), sixteen distances are measured, compared
-//! and packed to the front of the output at a time with the `vcompressps`
-//! instruction, through `pulp`'s safe wrappers; elsewhere a branch-free
-//! scalar loop does the same. Both compute `(dx² + dy²) + dz²` in f32 with a
-//! separate multiply and add and keep candidate order, so their output is the
-//! same bytes.
+//! The candidates of a grid block, in three columns padded with infinity
+//! (never within a threshold), and the squared distances from a query to
+//! those of them within a threshold ([`Wide::within`]).
 
-/// Candidates handled at a time; the coordinate buffers are padded to a
-/// multiple of it with infinity, which is never within a threshold.
-const LANES: usize = 16;
+use crate::wide::{LANES, Wide};
 
 /// The coordinates of a block's candidates, in three padded columns.
 pub(crate) struct Candidates {
     xs: Vec<f32>,
     ys: Vec<f32>,
     zs: Vec<f32>,
-    #[cfg(target_arch = "x86_64")]
-    avx512: Option<pulp::x86::V4>,
+    wide: Wide,
 }
 
 impl Candidates {
@@ -29,8 +20,7 @@ impl Candidates {
             xs: Vec::new(),
             ys: Vec::new(),
             zs: Vec::new(),
-            #[cfg(target_arch = "x86_64")]
-            avx512: pulp::x86::V4::try_new().filter(|_| vectorised),
+            wide: Wide::new(vectorised),
         }
     }
 
@@ -60,63 +50,12 @@ impl Candidates {
     /// `<= threshold`, in candidate order, into `near`.
     #[inline(always)]
     pub(crate) fn within(&self, query: [f32; 3], threshold: f32, near: &mut Vec<f32>) {
-        near.clear();
-        near.resize(self.xs.len(), 0.0);
-        #[cfg(target_arch = "x86_64")]
-        if let Some(avx512) = self.avx512 {
-            let kept = self.within_avx512(avx512, query, threshold, near);
-            near.truncate(kept);
-            return;
-        }
-        let mut kept = 0;
-        for ((&x, &y), &z) in self.xs.iter().zip(&self.ys).zip(&self.zs) {
-            let dx = x - query[0];
-            let dy = y - query[1];
-            let dz = z - query[2];
-            let squared = dx * dx + dy * dy + dz * dz;
-            near[kept] = squared;
-            kept += usize::from(squared <= threshold);
-        }
-        near.truncate(kept);
+        self.wide
+            .within([&self.xs, &self.ys, &self.zs], query, threshold, near);
     }
 
-    /// [`Candidates::within`] sixteen at a time; returns how many it kept
-    /// at the front of `near` (as long as the padded columns).
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn within_avx512(
-        &self,
-        avx512: pulp::x86::V4,
-        query: [f32; 3],
-        threshold: f32,
-        near: &mut [f32],
-    ) -> usize {
-        use pulp::f32x16;
-        use std::arch::x86_64::__m512;
-
-        let load = |column: &[f32], at: usize| -> f32x16 {
-            let lanes: [f32; LANES] = column[at..at + LANES].try_into().expect("a padded column");
-            pulp::cast(lanes)
-        };
-        let [qx, qy, qz] = query.map(|value| avx512.splat_f32x16(value));
-        let limit = avx512.splat_f32x16(threshold);
-        let mut kept = 0;
-        for at in (0..self.xs.len()).step_by(LANES) {
-            let dx = avx512.sub_f32x16(load(&self.xs, at), qx);
-            let dy = avx512.sub_f32x16(load(&self.ys, at), qy);
-            let dz = avx512.sub_f32x16(load(&self.zs, at), qz);
-            let squared = avx512.add_f32x16(
-                avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
-                avx512.mul_f32x16(dz, dz),
-            );
-            let inside = avx512.cmp_le_f32x16(squared, limit).0;
-            let packed: __m512 = avx512
-                .avx512f
-                ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
-            let packed: [f32; LANES] = pulp::cast(packed);
-            near[kept..kept + LANES].copy_from_slice(&packed);
-            kept += inside.count_ones() as usize;
-        }
-        kept
+    /// The loops these candidates are measured with.
+    pub(crate) fn wide(&self) -> Wide {
+        self.wide
     }
 }

@@ -10,6 +10,7 @@
 //! than measuring all the distances.
 
 use crate::near_candidates::Candidates;
+use crate::wide::Wide;
 
 /// The thresholds tried at once, as multiples of a guessed squared reach.
 const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];
@@ -59,7 +60,7 @@ pub(crate) fn nearest_mean(
     }
     for _ in 0..MAX_ROUNDS {
         let thresholds = RUNGS.map(|factor| (base * factor).min(cut));
-        match lowest_rung_holding(near, &thresholds, wanted) {
+        match lowest_rung_holding(candidates.wide(), near, &thresholds, wanted) {
             (Some(0), count) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
             (Some(rung), _) => {
                 retain_within(near, thresholds[rung]);
@@ -77,7 +78,7 @@ pub(crate) fn nearest_mean(
         near.swap_remove(largest);
     }
     let reach = largest(near);
-    Some((mean_root(near, k), reach))
+    Some((mean_root(candidates.wide(), near, k), reach))
 }
 
 /// The mean square root of `squared` over `k`: the mean distance when
@@ -85,7 +86,8 @@ pub(crate) fn nearest_mean(
 /// included. The roots are summed as fixed-point integers scaled to the
 /// largest, so the sum is exact and the same in any order, and finer than
 /// an f64 sum.
-pub(crate) fn mean_root(squared: &[f32], k: usize) -> f64 {
+#[inline(always)]
+pub(crate) fn mean_root(wide: Wide, squared: &[f32], k: usize) -> f64 {
     let largest = largest(squared);
     if largest == 0.0 {
         return 0.0;
@@ -94,10 +96,7 @@ pub(crate) fn mean_root(squared: &[f32], k: usize) -> f64 {
     let exponent = ((largest_root.to_bits() >> 52) & 0x7ff) as i64 - 1022;
     let headroom = 63 - i64::from(usize::BITS - squared.len().leading_zeros());
     let scale = f64::from_bits(((1023 + headroom - exponent) as u64) << 52);
-    let sum: u64 = squared
-        .iter()
-        .map(|&value| (f64::from(value).sqrt() * scale) as u64)
-        .sum();
+    let sum = wide.sum_scaled_roots(squared, scale);
     sum as f64 / scale / k as f64
 }
 
@@ -105,6 +104,7 @@ pub(crate) fn mean_root(squared: &[f32], k: usize) -> f64 {
 /// `squared` at or below it, by bisection, with that count.
 #[inline(always)]
 fn lowest_rung_holding(
+    wide: Wide,
     squared: &[f32],
     thresholds: &[f32; RUNGS.len()],
     wanted: usize,
@@ -113,7 +113,7 @@ fn lowest_rung_holding(
     let mut found = 0;
     while low < high {
         let middle = (low + high) / 2;
-        let count = count_within(squared, thresholds[middle]);
+        let count = wide.count_within(squared, thresholds[middle]);
         if count >= wanted {
             high = middle;
             found = count;
@@ -122,15 +122,6 @@ fn lowest_rung_holding(
         }
     }
     ((low < RUNGS.len()).then_some(low), found)
-}
-
-/// How many of `squared` are `<= threshold`.
-#[inline(always)]
-fn count_within(squared: &[f32], threshold: f32) -> usize {
-    squared
-        .iter()
-        .map(|&value| u32::from(value <= threshold))
-        .sum::<u32>() as usize
 }
 
 /// Keeps the values of `near` that are `<= threshold`, in place, without

@@ -20,13 +20,14 @@ use crate::nearest_mean;
 use crate::neighbor_grid::NeighborGrid;
 use crate::neighbor_scale::typical_kth_distance;
 use crate::parallel;
+use crate::wide::Wide;
 
 /// kiddo's immutable tree with leaves of 16 points rather than its default
 /// 32: 14% faster for 21-nearest queries on a 1M-point scan, measured here.
 pub(crate) type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3, 16>;
 
 /// Cell size of the first grid, in typical k-th neighbour distances.
-const FINE_CELLS: f64 = 1.5;
+const FINE_CELLS: f64 = 2.0;
 
 /// Cell size of the second grid, in the pending points' typical k-th
 /// neighbour distance among themselves (an overestimate).
@@ -130,7 +131,7 @@ fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut 
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         let squared: Vec<f32> = neighbors.iter().map(|neighbor| neighbor.distance).collect();
-        nearest_mean::mean_root(&squared, k)
+        nearest_mean::mean_root(Wide::new(false), &squared, k)
     });
     for (&index, mean) in indices.iter().zip(answers) {
         means[index as usize] = mean;
@@ -157,7 +158,7 @@ mod tests {
                     })
                     .collect();
                 squared.sort_by(f32::total_cmp);
-                nearest_mean::mean_root(&squared[..=k], k)
+                nearest_mean::mean_root(Wide::new(false), &squared[..=k], k)
             })
             .collect()
     }

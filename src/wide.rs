@@ -1,0 +1,182 @@
+//! The k-nearest search's three inner loops, with AVX-512 where this CPU
+//! has it (found at run time, called through `pulp`'s safe wrappers) and a
+//! scalar twin elsewhere. Each pair does the same f32 and f64 operations in
+//! the same order, with no fused multiply-add, so both give the same bytes;
+//! the tests compare them.
+
+/// f32 lanes of a vector.
+pub(crate) const LANES: usize = 16;
+
+/// f64 lanes of a vector.
+const WIDE_LANES: usize = 8;
+
+/// Which version of the loops runs.
+#[derive(Clone, Copy)]
+pub(crate) struct Wide {
+    #[cfg(target_arch = "x86_64")]
+    avx512: Option<pulp::x86::V4>,
+}
+
+impl Wide {
+    /// AVX-512 when `vectorised` and this CPU has it, else the scalar loops.
+    pub(crate) fn new(vectorised: bool) -> Self {
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = vectorised;
+        Wide {
+            #[cfg(target_arch = "x86_64")]
+            avx512: pulp::x86::V4::try_new().filter(|_| vectorised),
+        }
+    }
+
+    /// The squared distances `(dx² + dy²) + dz²` from `query` to the points
+    /// of the columns `xs`, `ys`, `zs` (equal lengths, a multiple of
+    /// [`LANES`]) that are `<= threshold`, in column order, into `near`.
+    #[inline(always)]
+    pub(crate) fn within(self, columns: [&[f32]; 3], query: [f32; 3], threshold: f32, near: &mut Vec<f32>) {
+        near.clear();
+        near.resize(columns[0].len(), 0.0);
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx512) = self.avx512 {
+            let kept = within_avx512(avx512, columns, query, threshold, near);
+            near.truncate(kept);
+            return;
+        }
+        let [xs, ys, zs] = columns;
+        let mut kept = 0;
+        for ((&x, &y), &z) in xs.iter().zip(ys).zip(zs) {
+            let dx = x - query[0];
+            let dy = y - query[1];
+            let dz = z - query[2];
+            let squared = dx * dx + dy * dy + dz * dz;
+            near[kept] = squared;
+            kept += usize::from(squared <= threshold);
+        }
+        near.truncate(kept);
+    }
+
+    /// How many of `values` are `<= threshold`.
+    #[inline(always)]
+    pub(crate) fn count_within(self, values: &[f32], threshold: f32) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx512) = self.avx512 {
+            let limit = avx512.splat_f32x16(threshold);
+            return blocks::<LANES>(values, f32::INFINITY)
+                .map(|block| avx512.cmp_le_f32x16(pulp::cast(block), limit).0.count_ones() as usize)
+                .sum();
+        }
+        values.iter().filter(|&&value| value <= threshold).count()
+    }
+
+    /// The sum of `(sqrt(value as f64) * scale) as u64` over `values`
+    /// (each term below 2^63, their sum too).
+    #[inline(always)]
+    pub(crate) fn sum_scaled_roots(self, values: &[f32], scale: f64) -> u64 {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx512) = self.avx512 {
+            use pulp::{f32x8, f64x8, u64x8};
+            let scale = avx512.splat_f64x8(scale);
+            let mut sums = [0u64; WIDE_LANES];
+            for block in blocks::<WIDE_LANES>(values, 0.0) {
+                let wide: f64x8 = avx512.convert_f32x8_to_f64x8(pulp::cast::<_, f32x8>(block));
+                let scaled = avx512.mul_f64x8(avx512.sqrt_f64x8(wide), scale);
+                let terms: u64x8 = pulp::cast(avx512.avx512dq._mm512_cvttpd_epu64(pulp::cast(scaled)));
+                let terms: [u64; WIDE_LANES] = pulp::cast(terms);
+                for (sum, term) in sums.iter_mut().zip(terms) {
+                    *sum += term;
+                }
+            }
+            return sums.iter().sum();
+        }
+        values
+            .iter()
+            .map(|&value| (f64::from(value).sqrt() * scale) as u64)
+            .sum()
+    }
+}
+
+/// `values` in blocks of `N`, the last one filled up with `pad`.
+#[inline(always)]
+fn blocks<const N: usize>(values: &[f32], pad: f32) -> impl Iterator<Item = [f32; N]> + '_ {
+    let full = values.chunks_exact(N);
+    let tail = full.remainder();
+    let last = (!tail.is_empty()).then(|| {
+        let mut block = [pad; N];
+        block[..tail.len()].copy_from_slice(tail);
+        block
+    });
+    full.map(|block| <[f32; N]>::try_from(block).expect("a full block"))
+        .chain(last)
+}
+
+/// [`Wide::within`] sixteen at a time: measures, compares and packs the
+/// kept distances to the front of `near` (as long as the columns) with
+/// `vcompressps`; returns how many it kept.
+#[cfg(target_arch = "x86_64")]
+#[inline(always)]
+fn within_avx512(
+    avx512: pulp::x86::V4,
+    [xs, ys, zs]: [&[f32]; 3],
+    query: [f32; 3],
+    threshold: f32,
+    near: &mut [f32],
+) -> usize {
+    use pulp::f32x16;
+    use std::arch::x86_64::__m512;
+
+    let load = |column: &[f32], at: usize| -> f32x16 {
+        let lanes: [f32; LANES] = column[at..at + LANES].try_into().expect("a padded column");
+        pulp::cast(lanes)
+    };
+    let [qx, qy, qz] = query.map(|value| avx512.splat_f32x16(value));
+    let limit = avx512.splat_f32x16(threshold);
+    let mut kept = 0;
+    for at in (0..xs.len()).step_by(LANES) {
+        let dx = avx512.sub_f32x16(load(xs, at), qx);
+        let dy = avx512.sub_f32x16(load(ys, at), qy);
+        let dz = avx512.sub_f32x16(load(zs, at), qz);
+        let squared = avx512.add_f32x16(
+            avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
+            avx512.mul_f32x16(dz, dz),
+        );
+        let inside = avx512.cmp_le_f32x16(squared, limit).0;
+        let packed: __m512 = avx512
+            .avx512f
+            ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
+        let packed: [f32; LANES] = pulp::cast(packed);
+        near[kept..kept + LANES].copy_from_slice(&packed);
+        kept += inside.count_ones() as usize;
+    }
+    kept
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    fn column(len: usize) -> impl Strategy<Value = Vec<f32>> {
+        prop::collection::vec(-100.0f32..100.0, len)
+    }
+
+    proptest! {
+        #[test]
+        fn vectorised_loops_give_the_scalar_bytes(
+            (xs, ys, zs) in (1usize..6).prop_flat_map(|b| (column(16 * b), column(16 * b), column(16 * b))),
+            query in prop::array::uniform3(-100.0f32..100.0),
+            threshold in 0.0f32..20_000.0,
+            scale in 1.0f64..1e12,
+        ) {
+            let (vector, scalar) = (Wide::new(true), Wide::new(false));
+            let (mut near_vector, mut near_scalar) = (Vec::new(), Vec::new());
+            vector.within([&xs, &ys, &zs], query, threshold, &mut near_vector);
+            scalar.within([&xs, &ys, &zs], query, threshold, &mut near_scalar);
+            let bits = |values: &[f32]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            prop_assert_eq!(bits(&near_vector), bits(&near_scalar));
+            let len = xs.len() - 3;
+            prop_assert_eq!(vector.count_within(&xs[..len], threshold / 200.0), scalar.count_within(&xs[..len], threshold / 200.0));
+            let positive: Vec<f32> = xs[..len].iter().map(|x| x.abs()).collect();
+            prop_assert_eq!(vector.sum_scaled_roots(&positive, scale), scalar.sum_scaled_roots(&positive, scale));
+        }
+    }
+}
