@@ -66,8 +66,8 @@ struct SearchTask<'a> {
 }
 
 /// Reusable buffers of one task.
-struct Scratch {
-    candidates: Candidates,
+struct Scratch<'a> {
+    candidates: Candidates<'a>,
     selection: Selection,
 }
 
@@ -80,7 +80,7 @@ impl Kernel for SearchTask<'_> {
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
         let mut scratch = Scratch {
-            candidates: Candidates::new(self.vectorised),
+            candidates: Candidates::new(grid.columns(), self.vectorised),
             selection: Selection::default(),
         };
         let mut found = Vec::with_capacity(self.queries.len());
@@ -145,29 +145,30 @@ fn gather_block(
             cursors[row] = Some(at);
             let end = advance(&grid.cell_keys, Some(at), row_start + high_x + 1);
             let points = grid.cell_starts[at] as usize..grid.cell_starts[end] as usize;
-            let [xs, ys, zs] = &grid.coordinates;
-            scratch
-                .candidates
-                .extend(&xs[points.clone()], &ys[points.clone()], &zs[points]);
+            scratch.candidates.add(points);
         }
     }
-    scratch.candidates.seal();
 }
 
 /// The first position at or after `from` (the start when `None`) of the
-/// ascending `keys` whose key is `>= target`: a few steps, else bisection.
+/// ascending `keys` whose key is `>= target`, by galloping from `from`: the
+/// cursors move a few cells at a time, so this stays in cache.
 #[inline(always)]
 fn advance(keys: &[u64], from: Option<usize>, target: u64) -> usize {
-    let Some(mut at) = from else {
+    let Some(at) = from else {
         return keys.partition_point(|&key| key < target);
     };
-    for _ in 0..8 {
-        if at == keys.len() || keys[at] >= target {
-            return at;
+    let mut low = at;
+    let mut step = 1;
+    while low < keys.len() && keys[low] < target {
+        let high = (low + step).min(keys.len());
+        if high == keys.len() || keys[high] >= target {
+            return low + 1 + keys[low + 1..high].partition_point(|&key| key < target);
         }
-        at += 1;
+        low = high;
+        step *= 2;
     }
-    at + keys[at..].partition_point(|&key| key < target)
+    low
 }
 
 /// The planes bounding the block within `radius` cells of the cell at

@@ -1,57 +1,55 @@
-//! The candidates of a grid block, in three columns padded with infinity
-//! (never within a threshold), and the squared distances from a query to
+//! The candidates of a grid block: runs of the grid's coordinate columns
+//! (padded past their end with [`LANES`](crate::wide::LANES) infinities, never within a
+//! threshold), measured in place, and the squared distances from a query to
 //! those of them within a threshold ([`Wide::within`]).
 
-use crate::wide::{LANES, Wide};
+use std::ops::Range;
 
-/// The coordinates of a block's candidates, in three padded columns.
-pub(crate) struct Candidates {
-    xs: Vec<f32>,
-    ys: Vec<f32>,
-    zs: Vec<f32>,
+use crate::wide::Wide;
+
+/// A block's candidates: runs of positions in three padded columns.
+pub(crate) struct Candidates<'a> {
+    columns: [&'a [f32]; 3],
+    runs: Vec<Range<usize>>,
+    count: usize,
     wide: Wide,
 }
 
-impl Candidates {
-    /// An empty block, measured with AVX-512 when `vectorised` and this CPU
+impl<'a> Candidates<'a> {
+    /// No candidates yet from `columns` (equal lengths, the last [`LANES`](crate::wide::LANES)
+    /// values padding), measured with AVX-512 when `vectorised` and this CPU
     /// has it.
-    pub(crate) fn new(vectorised: bool) -> Self {
+    pub(crate) fn new(columns: [&'a [f32]; 3], vectorised: bool) -> Self {
         Candidates {
-            xs: Vec::new(),
-            ys: Vec::new(),
-            zs: Vec::new(),
+            columns,
+            runs: Vec::new(),
+            count: 0,
             wide: Wide::new(vectorised),
         }
     }
 
     /// Forgets the candidates.
     pub(crate) fn clear(&mut self) {
-        self.xs.clear();
-        self.ys.clear();
-        self.zs.clear();
+        self.runs.clear();
+        self.count = 0;
     }
 
-    /// Adds the candidates with these coordinates (three equal lengths).
-    pub(crate) fn extend(&mut self, xs: &[f32], ys: &[f32], zs: &[f32]) {
-        self.xs.extend_from_slice(xs);
-        self.ys.extend_from_slice(ys);
-        self.zs.extend_from_slice(zs);
-    }
-
-    /// Pads the columns once every candidate has been added.
-    pub(crate) fn seal(&mut self) {
-        let padded = self.xs.len().next_multiple_of(LANES);
-        for column in [&mut self.xs, &mut self.ys, &mut self.zs] {
-            column.resize(padded, f32::INFINITY);
+    /// Adds the candidates at these positions of the columns (before the
+    /// padding).
+    pub(crate) fn add(&mut self, run: Range<usize>) {
+        if !run.is_empty() {
+            self.count += run.len();
+            self.runs.push(run);
         }
     }
 
     /// The squared distances from `query` to the candidates that are
-    /// `<= threshold`, in candidate order, into `near`.
+    /// `<= threshold`, in candidate order, at the front of `near`; returns
+    /// how many (see [`Wide::within`]).
     #[inline(always)]
-    pub(crate) fn within(&self, query: [f32; 3], threshold: f32, near: &mut Vec<f32>) {
+    pub(crate) fn within(&self, query: [f32; 3], threshold: f32, near: &mut Vec<f32>) -> usize {
         self.wide
-            .within([&self.xs, &self.ys, &self.zs], query, threshold, near);
+            .within(self.columns, &self.runs, self.count, query, threshold, near)
     }
 
     /// The loops these candidates are measured with.

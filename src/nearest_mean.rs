@@ -2,8 +2,8 @@
 //! mean root, without sorting.
 //!
 //! The candidates within a guessed reach are packed first (see
-//! [`Candidates::within`]); eight thresholds up to that reach are then
-//! bisected for the lowest holding k + 1 of them, the few extra values
+//! [`Candidates::within`]); they are counted against eight thresholds up to
+//! that reach at once, the lowest holding k + 1 of them is kept, the few extra values
 //! below it are dropped from the top, and the roots of the rest are summed
 //! in fixed point, exactly, so the mean does not depend on the order the
 //! candidates came in. Sorting a few dozen values per point took longer
@@ -46,39 +46,41 @@ pub(crate) fn nearest_mean(
     selection: &mut Selection,
 ) -> Option<(f64, f32)> {
     let wanted = k + 1;
-    let near = &mut selection.near;
+    let buffer = &mut selection.near;
     let mut base = guess.map_or(limit, |guess| guess.min(limit));
     let mut cut = (base * RUNGS[RUNGS.len() - 1]).min(limit);
-    candidates.within(query, cut, near);
-    if near.len() < wanted && cut < limit {
+    let mut len = candidates.within(query, cut, buffer);
+    if len < wanted && cut < limit {
         cut = limit;
         base = limit / RUNGS[RUNGS.len() - 1];
-        candidates.within(query, cut, near);
+        len = candidates.within(query, cut, buffer);
     }
-    if near.len() < wanted {
+    if len < wanted {
         return None;
     }
     for _ in 0..MAX_ROUNDS {
         let thresholds = RUNGS.map(|factor| (base * factor).min(cut));
-        match lowest_rung_holding(candidates.wide(), near, &thresholds, wanted) {
-            (Some(0), count) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
-            (Some(rung), _) => {
-                retain_within(near, thresholds[rung]);
+        let counts = candidates.wide().counts_within(&buffer[..len], &thresholds);
+        match counts.iter().position(|&count| count >= wanted) {
+            Some(0) if counts[0] > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
+            Some(rung) => {
+                len = retain_within(&mut buffer[..len], thresholds[rung]);
                 break;
             }
-            (None, _) => break,
+            None => break,
         }
     }
-    if near.len() - wanted > MAX_EXCESS {
-        near.select_nth_unstable_by(k, f32::total_cmp);
-        near.truncate(wanted);
+    if len - wanted > MAX_EXCESS {
+        buffer[..len].select_nth_unstable_by(k, f32::total_cmp);
+        len = wanted;
     }
-    while near.len() > wanted {
-        let largest = largest_position(near);
-        near.swap_remove(largest);
+    while len > wanted {
+        let largest = largest_position(&buffer[..len]);
+        buffer.swap(largest, len - 1);
+        len -= 1;
     }
-    let reach = largest(near);
-    Some((mean_root(candidates.wide(), near, k), reach))
+    let nearest = &buffer[..wanted];
+    Some((mean_root(candidates.wide(), nearest, k), largest(nearest)))
 }
 
 /// The mean square root of `squared` over `k`: the mean distance when
@@ -100,41 +102,17 @@ pub(crate) fn mean_root(wide: Wide, squared: &[f32], k: usize) -> f64 {
     sum as f64 / scale / k as f64
 }
 
-/// The lowest of the ascending `thresholds` with at least `wanted` of
-/// `squared` at or below it, by bisection, with that count.
+/// Moves the values of `near` that are `<= threshold` to its front, in
+/// order and without branches; returns how many.
 #[inline(always)]
-fn lowest_rung_holding(
-    wide: Wide,
-    squared: &[f32],
-    thresholds: &[f32; RUNGS.len()],
-    wanted: usize,
-) -> (Option<usize>, usize) {
-    let (mut low, mut high) = (0, RUNGS.len());
-    let mut found = 0;
-    while low < high {
-        let middle = (low + high) / 2;
-        let count = wide.count_within(squared, thresholds[middle]);
-        if count >= wanted {
-            high = middle;
-            found = count;
-        } else {
-            low = middle + 1;
-        }
-    }
-    ((low < RUNGS.len()).then_some(low), found)
-}
-
-/// Keeps the values of `near` that are `<= threshold`, in place, without
-/// branches.
-#[inline(always)]
-fn retain_within(near: &mut Vec<f32>, threshold: f32) {
+fn retain_within(near: &mut [f32], threshold: f32) -> usize {
     let mut kept = 0;
     for position in 0..near.len() {
         let value = near[position];
         near[kept] = value;
         kept += usize::from(value <= threshold);
     }
-    near.truncate(kept);
+    kept
 }
 
 /// The largest of `values` (non-negative; 0 when empty), compared as bits,

@@ -6,7 +6,9 @@
 //! points follow the Morton order of 8 x 8 x 8 sub-cells, so consecutive
 //! queries are close and each one's reach is a good guess for the next.
 
+use crate::fill::{self, ElementMap};
 use crate::parallel;
+use crate::wide::LANES;
 
 /// At most 2^18 cells along an axis, so a cell key and its sub-cell fit 64 bits.
 const MAX_CELL_BITS: u32 = 18;
@@ -23,7 +25,8 @@ pub(crate) struct NeighborGrid {
     pub(crate) cell_keys: Vec<u64>,
     /// Start of each occupied cell in the sorted arrays, then the point count.
     pub(crate) cell_starts: Vec<u32>,
-    /// The points' x, y and z coordinates, each in cell order.
+    /// The points' x, y and z coordinates, each in cell order, then
+    /// [`LANES`] infinities.
     pub(crate) coordinates: [Vec<f32>; 3],
     /// Input index of each sorted point.
     original: Vec<u32>,
@@ -53,7 +56,11 @@ impl NeighborGrid {
         cell_starts.push(sorted.len() as u32);
         let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
         drop(sorted);
-        let axis = |axis: usize| parallel::map_collect(&original, |&index| points[index as usize][axis]);
+        let axis = |axis: usize| {
+            let mut column = parallel::map_collect(&original, |&index| points[index as usize][axis]);
+            column.resize(column.len() + LANES, f32::INFINITY);
+            column
+        };
         let coordinates = [axis(0), axis(1), axis(2)];
         NeighborGrid {
             low,
@@ -64,6 +71,11 @@ impl NeighborGrid {
             coordinates,
             original,
         }
+    }
+
+    /// The three coordinate columns.
+    pub(crate) fn columns(&self) -> [&[f32]; 3] {
+        self.coordinates.each_ref().map(Vec::as_slice)
     }
 
     /// The input index of each point, in cell order.
@@ -88,39 +100,38 @@ fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
     let [nx, ny, nz] = indexer.dims;
     let cells = nx * ny * nz;
     let key_bits = u64::BITS - cells.leading_zeros() + SUB_CELL_BITS;
+    let keys = fill::map_into_fresh(points, indexer).expect("every point has a cell");
     if cells <= points.len() as u64 {
-        count_by_cell(points, indexer, cells as usize)
+        count_by_cell(&keys, cells as usize)
     } else if key_bits + index_bits <= u64::BITS {
-        let mut packed = parallel::map_collect_enumerated(points, |index, point| {
-            indexer.key(point) << index_bits | index as u64
-        });
+        let mut packed =
+            parallel::map_collect_enumerated(&keys, |index, &key| key << index_bits | index as u64);
         parallel::sort_unstable_by_key(&mut packed, |&packed| packed);
         let index_mask = (1u64 << index_bits) - 1;
         parallel::map_collect(&packed, |&packed| {
             (packed >> index_bits, (packed & index_mask) as u32)
         })
     } else {
-        let mut pairs =
-            parallel::map_collect_enumerated(points, |index, point| (indexer.key(point), index as u32));
+        let mut pairs = parallel::map_collect_enumerated(&keys, |index, &key| (key, index as u32));
         parallel::sort_unstable_by_key(&mut pairs, |&pair| pair);
         pairs
     }
 }
 
 /// [`sort_by_cell`] for a grid of at most as many cells as points.
-fn count_by_cell(points: &[[f32; 3]], indexer: &CellIndexer, cells: usize) -> Vec<(u64, u32)> {
-    let keys = parallel::map_collect(points, |point| indexer.key(point) >> SUB_CELL_BITS);
+fn count_by_cell(keys: &[u64], cells: usize) -> Vec<(u64, u32)> {
     let mut next = vec![0u32; cells + 1];
-    for &key in &keys {
-        next[key as usize + 1] += 1;
+    for &key in keys {
+        next[(key >> SUB_CELL_BITS) as usize + 1] += 1;
     }
     for cell in 1..=cells {
         next[cell] += next[cell - 1];
     }
-    let mut sorted = vec![(0, 0); points.len()];
+    let mut sorted = vec![(0, 0); keys.len()];
     for (index, &key) in keys.iter().enumerate() {
-        let slot = &mut next[key as usize];
-        sorted[*slot as usize] = (key << SUB_CELL_BITS, index as u32);
+        let cell = key >> SUB_CELL_BITS;
+        let slot = &mut next[cell as usize];
+        sorted[*slot as usize] = (cell << SUB_CELL_BITS, index as u32);
         *slot += 1;
     }
     sorted
@@ -143,19 +154,38 @@ impl CellIndexer {
     }
 
     /// The cell key of `point`, then the Morton code of its sub-cell.
+    #[inline(always)]
     fn key(&self, point: &[f32; 3]) -> u64 {
         let [nx, ny, _] = self.dims;
+        let mut cell = [0u64; 3];
         let mut sub_cell = 0;
-        let cell = [0, 1, 2].map(|axis| {
+        for axis in 0..3 {
             let offset = (f64::from(point[axis]) - self.low[axis]) * self.inverse_size;
-            let cell = (offset as u64).min(self.dims[axis] - 1);
-            let eighth = ((offset - cell as f64) * 8.0) as usize & 7;
-            sub_cell |= SPREAD_3[eighth] << axis;
-            cell
-        });
+            cell[axis] = (offset as u64).min(self.dims[axis] - 1);
+            let eighth = ((offset - cell[axis] as f64) * 8.0) as u64 & 7;
+            sub_cell |= spread_3(eighth) << axis;
+        }
         ((cell[2] * ny + cell[1]) * nx + cell[0]) << SUB_CELL_BITS | sub_cell
     }
 }
 
-/// Three bits spread two apart: bit i of the index moves to bit 3i.
-const SPREAD_3: [u64; 8] = [0, 1, 8, 9, 64, 65, 72, 73];
+impl ElementMap for CellIndexer {
+    type In = [f32; 3];
+    type Out = u64;
+
+    #[inline(always)]
+    fn map(&self, point: &[f32; 3]) -> u64 {
+        self.key(point)
+    }
+
+    #[inline(always)]
+    fn is_valid(&self, _point: &[f32; 3]) -> bool {
+        true
+    }
+}
+
+/// The three low bits of `bits` spread two apart: bit i moves to bit 3i.
+#[inline(always)]
+fn spread_3(bits: u64) -> u64 {
+    (bits & 1) | (bits & 2) << 2 | (bits & 4) << 4
+}

@@ -4,6 +4,8 @@
 //! the same order, with no fused multiply-add, so both give the same bytes;
 //! the tests compare them.
 
+use std::ops::Range;
+
 /// f32 lanes of a vector.
 pub(crate) const LANES: usize = 16;
 
@@ -29,42 +31,64 @@ impl Wide {
     }
 
     /// The squared distances `(dx² + dy²) + dz²` from `query` to the points
-    /// of the columns `xs`, `ys`, `zs` (equal lengths, a multiple of
-    /// [`LANES`]) that are `<= threshold`, in column order, into `near`.
+    /// of the columns `xs`, `ys`, `zs` at the positions of `runs` (`count` in
+    /// all; the columns go on at least [`LANES`] values past every run) that
+    /// are `<= threshold`, in run order, at the front of `near` (grown as
+    /// needed, never shrunk, so it is not cleared for every query); returns
+    /// how many.
     #[inline(always)]
-    pub(crate) fn within(self, columns: [&[f32]; 3], query: [f32; 3], threshold: f32, near: &mut Vec<f32>) {
-        near.clear();
-        near.resize(columns[0].len(), 0.0);
+    pub(crate) fn within(
+        self,
+        columns: [&[f32]; 3],
+        runs: &[Range<usize>],
+        count: usize,
+        query: [f32; 3],
+        threshold: f32,
+        near: &mut Vec<f32>,
+    ) -> usize {
+        if near.len() < count + LANES {
+            near.resize(count + LANES, 0.0);
+        }
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
-            let kept = within_avx512(avx512, columns, query, threshold, near);
-            near.truncate(kept);
-            return;
+            return within_avx512(avx512, columns, runs, query, threshold, near);
         }
         let [xs, ys, zs] = columns;
         let mut kept = 0;
-        for ((&x, &y), &z) in xs.iter().zip(ys).zip(zs) {
-            let dx = x - query[0];
-            let dy = y - query[1];
-            let dz = z - query[2];
-            let squared = dx * dx + dy * dy + dz * dz;
-            near[kept] = squared;
-            kept += usize::from(squared <= threshold);
+        for run in runs {
+            for at in run.clone() {
+                let dx = xs[at] - query[0];
+                let dy = ys[at] - query[1];
+                let dz = zs[at] - query[2];
+                let squared = dx * dx + dy * dy + dz * dz;
+                near[kept] = squared;
+                kept += usize::from(squared <= threshold);
+            }
         }
-        near.truncate(kept);
+        kept
     }
 
-    /// How many of `values` are `<= threshold`.
+    /// How many of `values` are `<= thresholds[i]`, for each `i`.
     #[inline(always)]
-    pub(crate) fn count_within(self, values: &[f32], threshold: f32) -> usize {
+    pub(crate) fn counts_within<const N: usize>(self, values: &[f32], thresholds: &[f32; N]) -> [usize; N] {
+        let mut counts = [0; N];
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
-            let limit = avx512.splat_f32x16(threshold);
-            return blocks::<LANES>(values, f32::INFINITY)
-                .map(|block| avx512.cmp_le_f32x16(pulp::cast(block), limit).0.count_ones() as usize)
-                .sum();
+            let limits = thresholds.map(|threshold| avx512.splat_f32x16(threshold));
+            for block in blocks::<LANES>(values, f32::NAN) {
+                let block = pulp::cast(block);
+                for (count, &limit) in counts.iter_mut().zip(&limits) {
+                    *count += avx512.cmp_le_f32x16(block, limit).0.count_ones() as usize;
+                }
+            }
+            return counts;
         }
-        values.iter().filter(|&&value| value <= threshold).count()
+        for &value in values {
+            for (count, &threshold) in counts.iter_mut().zip(thresholds) {
+                *count += usize::from(value <= threshold);
+            }
+        }
+        counts
     }
 
     /// The sum of `(sqrt(value as f64) * scale) as u64` over `values`
@@ -109,13 +133,15 @@ fn blocks<const N: usize>(values: &[f32], pad: f32) -> impl Iterator<Item = [f32
 }
 
 /// [`Wide::within`] sixteen at a time: measures, compares and packs the
-/// kept distances to the front of `near` (as long as the columns) with
-/// `vcompressps`; returns how many it kept.
+/// kept distances to the front of `near` (at least the candidate count plus
+/// [`LANES`] long) with `vcompressps`; lanes past the end of a run are
+/// masked off. Returns how many it kept.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn within_avx512(
     avx512: pulp::x86::V4,
     [xs, ys, zs]: [&[f32]; 3],
+    runs: &[Range<usize>],
     query: [f32; 3],
     threshold: f32,
     near: &mut [f32],
@@ -130,21 +156,24 @@ fn within_avx512(
     let [qx, qy, qz] = query.map(|value| avx512.splat_f32x16(value));
     let limit = avx512.splat_f32x16(threshold);
     let mut kept = 0;
-    for at in (0..xs.len()).step_by(LANES) {
-        let dx = avx512.sub_f32x16(load(xs, at), qx);
-        let dy = avx512.sub_f32x16(load(ys, at), qy);
-        let dz = avx512.sub_f32x16(load(zs, at), qz);
-        let squared = avx512.add_f32x16(
-            avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
-            avx512.mul_f32x16(dz, dz),
-        );
-        let inside = avx512.cmp_le_f32x16(squared, limit).0;
-        let packed: __m512 = avx512
-            .avx512f
-            ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
-        let packed: [f32; LANES] = pulp::cast(packed);
-        near[kept..kept + LANES].copy_from_slice(&packed);
-        kept += inside.count_ones() as usize;
+    for run in runs {
+        for at in run.clone().step_by(LANES) {
+            let dx = avx512.sub_f32x16(load(xs, at), qx);
+            let dy = avx512.sub_f32x16(load(ys, at), qy);
+            let dz = avx512.sub_f32x16(load(zs, at), qz);
+            let squared = avx512.add_f32x16(
+                avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
+                avx512.mul_f32x16(dz, dz),
+            );
+            let in_run = u16::MAX >> (LANES - (run.end - at).min(LANES));
+            let inside = avx512.cmp_le_f32x16(squared, limit).0 & in_run;
+            let packed: __m512 = avx512
+                .avx512f
+                ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
+            let packed: [f32; LANES] = pulp::cast(packed);
+            near[kept..kept + LANES].copy_from_slice(&packed);
+            kept += inside.count_ones() as usize;
+        }
     }
     kept
 }
@@ -162,19 +191,28 @@ mod tests {
     proptest! {
         #[test]
         fn vectorised_loops_give_the_scalar_bytes(
-            (xs, ys, zs) in (1usize..6).prop_flat_map(|b| (column(16 * b), column(16 * b), column(16 * b))),
+            (xs, ys, zs) in (1usize..6).prop_flat_map(|b| (column(16 * b + 16), column(16 * b + 16), column(16 * b + 16))),
+            cuts in prop::collection::vec(0usize..96, 0..6),
             query in prop::array::uniform3(-100.0f32..100.0),
             threshold in 0.0f32..20_000.0,
             scale in 1.0f64..1e12,
         ) {
             let (vector, scalar) = (Wide::new(true), Wide::new(false));
             let (mut near_vector, mut near_scalar) = (Vec::new(), Vec::new());
-            vector.within([&xs, &ys, &zs], query, threshold, &mut near_vector);
-            scalar.within([&xs, &ys, &zs], query, threshold, &mut near_scalar);
+            let (mut kept_vector, mut kept_scalar) = (0, 0);
+            let end = xs.len() - LANES;
+            let mut bounds: Vec<usize> = cuts.iter().map(|&cut| cut.min(end)).chain([0, end]).collect();
+            bounds.sort_unstable();
+            let runs: Vec<Range<usize>> = bounds.windows(2).map(|pair| pair[0]..pair[1]).collect();
+            for _ in 0..2 {
+                kept_vector = vector.within([&xs, &ys, &zs], &runs, end, query, threshold, &mut near_vector);
+                kept_scalar = scalar.within([&xs, &ys, &zs], &runs, end, query, threshold, &mut near_scalar);
+            }
             let bits = |values: &[f32]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-            prop_assert_eq!(bits(&near_vector), bits(&near_scalar));
+            prop_assert_eq!(bits(&near_vector[..kept_vector]), bits(&near_scalar[..kept_scalar]));
             let len = xs.len() - 3;
-            prop_assert_eq!(vector.count_within(&xs[..len], threshold / 200.0), scalar.count_within(&xs[..len], threshold / 200.0));
+            let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
+            prop_assert_eq!(vector.counts_within(&xs[..len], &thresholds), scalar.counts_within(&xs[..len], &thresholds));
             let positive: Vec<f32> = xs[..len].iter().map(|x| x.abs()).collect();
             prop_assert_eq!(vector.sum_scaled_roots(&positive, scale), scalar.sum_scaled_roots(&positive, scale));
         }
