@@ -73,6 +73,48 @@ impl NeighborGrid {
         }
     }
 
+    /// The same points in cells `factor` (>= 1) times as large along each
+    /// axis, each made of whole cells of this grid: built by moving whole
+    /// cells in order rather than sorting points again.
+    pub(crate) fn coarsened(&self, factor: u64) -> NeighborGrid {
+        let dims = self.dims.map(|cells| cells.div_ceil(factor));
+        let [nx, ny, _] = dims;
+        let mut order: Vec<(u64, u32)> = parallel::map_collect_enumerated(&self.cell_keys, |cell, &key| {
+            let [x, y, z] = self.cell_coordinates(key).map(|coordinate| coordinate / factor);
+            ((z * ny + y) * nx + x, cell as u32)
+        });
+        parallel::sort_unstable_by_key(&mut order, |&pair| pair);
+        let points = self.original.len();
+        let mut cell_keys = Vec::new();
+        let mut cell_starts = Vec::new();
+        let mut original = Vec::with_capacity(points);
+        let mut coordinates = [0, 1, 2].map(|_| Vec::with_capacity(points + LANES));
+        for &(key, fine) in &order {
+            if cell_keys.last() != Some(&key) {
+                cell_keys.push(key);
+                cell_starts.push(original.len() as u32);
+            }
+            let run = self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize;
+            original.extend_from_slice(&self.original[run.clone()]);
+            for (column, fine_column) in coordinates.iter_mut().zip(&self.coordinates) {
+                column.extend_from_slice(&fine_column[run.clone()]);
+            }
+        }
+        cell_starts.push(points as u32);
+        for column in &mut coordinates {
+            column.resize(points + LANES, f32::INFINITY);
+        }
+        NeighborGrid {
+            low: self.low,
+            cell_size: self.cell_size * factor as f64,
+            dims,
+            cell_keys,
+            cell_starts,
+            coordinates,
+            original,
+        }
+    }
+
     /// The three coordinate columns.
     pub(crate) fn columns(&self) -> [&[f32]; 3] {
         self.coordinates.each_ref().map(Vec::as_slice)

@@ -30,7 +30,8 @@ pub(crate) type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32
 const FINE_CELLS: f64 = 2.0;
 
 /// Cell size of the second grid, in the pending points' typical k-th
-/// neighbour distance among themselves (an overestimate).
+/// neighbour distance among themselves (an overestimate), rounded to a
+/// whole number of first-grid cells.
 const COARSE_CELLS: f64 = 1.5;
 
 /// At most this many pending points are searched ever wider on the coarse
@@ -52,7 +53,6 @@ pub(crate) fn mean_neighbor_distances(
     let pending = settle(&fine, &everything, k, 1, &mut means);
     let pending = settle(&fine, &pending, k, 2, &mut means);
     let pending = original_indices(&fine, &pending);
-    drop(fine);
     if pending.is_empty() {
         return Ok(means);
     }
@@ -60,9 +60,10 @@ pub(crate) fn mean_neighbor_distances(
         let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
         typical_kth_distance(&sparse, k) * COARSE_CELLS
     } else {
-        fine_size * 4.0
+        fine.cell_size * 4.0
     };
-    let coarse = NeighborGrid::new(points, low, high, coarse_size);
+    let coarse = fine.coarsened((coarse_size / fine.cell_size).round().max(2.0) as u64);
+    drop(fine);
     let mut queries = grid_positions(&coarse, &pending);
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
