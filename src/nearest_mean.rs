@@ -64,7 +64,7 @@ pub(crate) fn nearest_mean(
         match counts.iter().position(|&count| count >= wanted) {
             Some(0) if counts[0] > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
             Some(rung) => {
-                len = retain_within(&mut buffer[..len], thresholds[rung]);
+                len = candidates.wide().retain_within(buffer, len, thresholds[rung]);
                 break;
             }
             None => break,
@@ -79,8 +79,7 @@ pub(crate) fn nearest_mean(
         buffer.swap(largest, len - 1);
         len -= 1;
     }
-    let nearest = &buffer[..wanted];
-    Some((mean_root(candidates.wide(), nearest, k), largest(nearest)))
+    Some(mean_and_reach(candidates.wide(), &buffer[..wanted], k))
 }
 
 /// The mean square root of `squared` over `k`: the mean distance when
@@ -90,29 +89,22 @@ pub(crate) fn nearest_mean(
 /// an f64 sum.
 #[inline(always)]
 pub(crate) fn mean_root(wide: Wide, squared: &[f32], k: usize) -> f64 {
+    mean_and_reach(wide, squared, k).0
+}
+
+/// [`mean_root`], with the largest of `squared`.
+#[inline(always)]
+fn mean_and_reach(wide: Wide, squared: &[f32], k: usize) -> (f64, f32) {
     let largest = largest(squared);
     if largest == 0.0 {
-        return 0.0;
+        return (0.0, 0.0);
     }
     let largest_root = f64::from(largest).sqrt();
     let exponent = ((largest_root.to_bits() >> 52) & 0x7ff) as i64 - 1022;
     let headroom = 63 - i64::from(usize::BITS - squared.len().leading_zeros());
     let scale = f64::from_bits(((1023 + headroom - exponent) as u64) << 52);
     let sum = wide.sum_scaled_roots(squared, scale);
-    sum as f64 / scale / k as f64
-}
-
-/// Moves the values of `near` that are `<= threshold` to its front, in
-/// order and without branches; returns how many.
-#[inline(always)]
-fn retain_within(near: &mut [f32], threshold: f32) -> usize {
-    let mut kept = 0;
-    for position in 0..near.len() {
-        let value = near[position];
-        near[kept] = value;
-        kept += usize::from(value <= threshold);
-    }
-    kept
+    (sum as f64 / scale / k as f64, largest)
 }
 
 /// The largest of `values` (non-negative; 0 when empty), compared as bits,

@@ -68,6 +68,37 @@ impl Wide {
         kept
     }
 
+    /// Moves the first `len` values of `values` that are `<= threshold` to
+    /// its front, in order; returns how many. `values` goes on at least
+    /// [`LANES`] past `len`.
+    #[inline(always)]
+    pub(crate) fn retain_within(self, values: &mut [f32], len: usize, threshold: f32) -> usize {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx512) = self.avx512 {
+            use std::arch::x86_64::__m512;
+            let limit = avx512.splat_f32x16(threshold);
+            let mut kept = 0;
+            for at in (0..len).step_by(LANES) {
+                let lanes: [f32; LANES] = values[at..at + LANES].try_into().expect("slack past len");
+                let block = pulp::cast(lanes);
+                let in_range = u16::MAX >> (LANES - (len - at).min(LANES));
+                let inside = avx512.cmp_le_f32x16(block, limit).0 & in_range;
+                let packed: __m512 = avx512.avx512f._mm512_maskz_compress_ps(inside, pulp::cast(block));
+                let packed: [f32; LANES] = pulp::cast(packed);
+                values[kept..kept + LANES].copy_from_slice(&packed);
+                kept += inside.count_ones() as usize;
+            }
+            return kept;
+        }
+        let mut kept = 0;
+        for position in 0..len {
+            let value = values[position];
+            values[kept] = value;
+            kept += usize::from(value <= threshold);
+        }
+        kept
+    }
+
     /// How many of `values` are `<= thresholds[i]`, for each `i`.
     #[inline(always)]
     pub(crate) fn counts_within<const N: usize>(self, values: &[f32], thresholds: &[f32; N]) -> [usize; N] {
@@ -213,6 +244,10 @@ mod tests {
             let len = xs.len() - 3;
             let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
             prop_assert_eq!(vector.counts_within(&xs[..len], &thresholds), scalar.counts_within(&xs[..len], &thresholds));
+            let (mut kept_vector, mut kept_scalar) = (xs.clone(), xs.clone());
+            let kept = vector.retain_within(&mut kept_vector, len, threshold / 200.0);
+            prop_assert_eq!(kept, scalar.retain_within(&mut kept_scalar, len, threshold / 200.0));
+            prop_assert_eq!(bits(&kept_vector[..kept]), bits(&kept_scalar[..kept]));
             let positive: Vec<f32> = xs[..len].iter().map(|x| x.abs()).collect();
             prop_assert_eq!(vector.sum_scaled_roots(&positive, scale), scalar.sum_scaled_roots(&positive, scale));
         }
