@@ -1,10 +1,11 @@
 //! Every point's mean distance to its k nearest other points.
 //!
-//! A grid with cells about the typical k-th neighbour distance answers
-//! nearly every point from the 3 x 3 x 3 cells around it, then from 5 x 5 x
-//! 5; a second, coarser grid sized for the points still pending (isolated
-//! ones) answers those, widening its search while few remain; a `kiddo` k-d
-//! tree answers whatever is left (clouds of very uneven density). Every path
+//! A grid with cells of about twice the typical k-th neighbour distance
+//! answers nearly every point from the 3 x 3 x 3 cells around it, then from
+//! 5 x 5 x 5; a second, coarser grid of whole cells sized for the points
+//! still pending (isolated ones) answers those, widening its search while
+//! few remain; a `kiddo` k-d tree answers whatever is left (clouds of very
+//! uneven density). Every path
 //! measures the same f32 distances and sums them the same way
 //! ([`nearest_mean::mean_root`]), so a point's mean does not depend on which
 //! path found it, and none depends on the thread count.
