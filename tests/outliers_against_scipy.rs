@@ -5,21 +5,12 @@
 
 use std::process::Command;
 
+mod common;
+
 use vitreous::{OutlierRemoval, PointCloud};
 
 fn scipy_available() -> bool {
-    let found = Command::new("python3")
-        .args(["-c", "import scipy.spatial, numpy"])
-        .status()
-        .is_ok_and(|status| status.success());
-    assert!(
-        found || std::env::var_os("CI").is_none(),
-        "CI must have python3 with scipy"
-    );
-    if !found {
-        eprintln!("skipping: python3 with scipy is not available (pip install scipy)");
-    }
-    found
+    common::python_has("scipy.spatial, numpy")
 }
 
 /// scipy's mean distance of every point and its limit, for `cloud`.
@@ -98,7 +89,9 @@ fn kept_sets_match_scipy_on_real_scans() {
         "lidar/small_gicp_source.ply",
     ];
     for scan in scans {
-        let path = format!("{}/../shared/data/real/{scan}", env!("CARGO_MANIFEST_DIR"));
+        let Some(path) = common::shared_data(&format!("real/{scan}")) else {
+            return;
+        };
         let cloud = vitreous::io::load_point_cloud(&path).unwrap();
         for (k, ratio) in [(20, 2.0), (8, 1.0)] {
             assert_kept_as_scipy(scan, &cloud, k, ratio);

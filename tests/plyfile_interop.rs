@@ -4,23 +4,14 @@
 
 use std::process::Command;
 
+mod common;
+
 use serde_json::Value;
 use vitreous::PointCloud;
 use vitreous::io::{self, PlyFormat};
 
 fn plyfile_available() -> bool {
-    let found = Command::new("python3")
-        .args(["-c", "import plyfile, numpy"])
-        .status()
-        .is_ok_and(|status| status.success());
-    assert!(
-        found || std::env::var_os("CI").is_none(),
-        "CI must have python3 with plyfile and numpy"
-    );
-    if !found {
-        eprintln!("skipping: python3 with plyfile and numpy is not available (pip install plyfile numpy)");
-    }
-    found
+    common::python_has("plyfile, numpy")
 }
 
 fn column(columns: &Value, name: &str) -> Vec<u64> {

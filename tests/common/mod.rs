@@ -23,6 +23,24 @@ pub fn shared_data(relative: &str) -> Option<PathBuf> {
     None
 }
 
+/// Whether `python3` can import `modules` (comma-separated), as the tests
+/// that compare against independent Python references need; `.ci/run`
+/// installs them, so under CI (`CI` set) their absence fails the test.
+pub fn python_has(modules: &str) -> bool {
+    let found = std::process::Command::new("python3")
+        .args(["-c", &format!("import {modules}")])
+        .status()
+        .is_ok_and(|status| status.success());
+    assert!(
+        found || std::env::var_os("CI").is_none(),
+        "CI must have python3 with {modules}"
+    );
+    if !found {
+        eprintln!("skipping: python3 cannot import {modules} (see README.md for the pip line)");
+    }
+    found
+}
+
 use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
 use vitreous::PointCloud;
