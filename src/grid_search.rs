@@ -33,16 +33,7 @@ pub(crate) enum Found {
 
 /// Searches `radius` cells around the cells of `queries` (positions in cell
 /// order, ascending) for each one's `k` nearest other points.
-///
-/// `vectorised` lets the distances use AVX-512 where this CPU has it; the
-/// answers are the same either way.
-pub(crate) fn search(
-    grid: &NeighborGrid,
-    queries: &[u32],
-    k: usize,
-    radius: u64,
-    vectorised: bool,
-) -> Vec<Found> {
+pub(crate) fn search(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64) -> Vec<Found> {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let found = parallel::map_parts(tasks, |_, queries| {
         dispatch(SearchTask {
@@ -50,7 +41,6 @@ pub(crate) fn search(
             queries,
             k,
             radius,
-            vectorised,
         })
     });
     found.into_iter().flatten().collect()
@@ -62,7 +52,6 @@ struct SearchTask<'a> {
     queries: &'a [u32],
     k: usize,
     radius: u64,
-    vectorised: bool,
 }
 
 /// Reusable buffers of one task.
@@ -80,7 +69,7 @@ impl Kernel for SearchTask<'_> {
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
         let mut scratch = Scratch {
-            candidates: Candidates::new(grid.columns(), self.vectorised),
+            candidates: Candidates::new(grid.columns()),
             selection: Selection::default(),
         };
         let mut found = Vec::with_capacity(self.queries.len());

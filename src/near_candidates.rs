@@ -17,14 +17,13 @@ pub(crate) struct Candidates<'a> {
 
 impl<'a> Candidates<'a> {
     /// No candidates yet from `columns` (equal lengths, the last [`LANES`](crate::wide::LANES)
-    /// values padding), measured with AVX-512 when `vectorised` and this CPU
-    /// has it.
-    pub(crate) fn new(columns: [&'a [f32]; 3], vectorised: bool) -> Self {
+    /// values padding), measured with AVX-512 where this CPU has it.
+    pub(crate) fn new(columns: [&'a [f32]; 3]) -> Self {
         Candidates {
             columns,
             runs: Vec::new(),
             count: 0,
-            wide: Wide::new(vectorised),
+            wide: Wide::new(true),
         }
     }
 

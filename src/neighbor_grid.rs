@@ -57,9 +57,9 @@ impl NeighborGrid {
         let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
         drop(sorted);
         let axis = |axis: usize| {
-            let mut column = parallel::map_collect(&original, |&index| points[index as usize][axis]);
-            column.resize(column.len() + LANES, f32::INFINITY);
-            column
+            padded(parallel::map_collect(&original, |&index| {
+                points[index as usize][axis]
+            }))
         };
         let coordinates = [axis(0), axis(1), axis(2)];
         NeighborGrid {
@@ -88,7 +88,7 @@ impl NeighborGrid {
         let mut cell_keys = Vec::new();
         let mut cell_starts = Vec::new();
         let mut original = Vec::with_capacity(points);
-        let mut coordinates = [0, 1, 2].map(|_| Vec::with_capacity(points + LANES));
+        let mut columns = [0, 1, 2].map(|_| Vec::with_capacity(points + LANES));
         for &(key, fine) in &order {
             if cell_keys.last() != Some(&key) {
                 cell_keys.push(key);
@@ -96,21 +96,18 @@ impl NeighborGrid {
             }
             let run = self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize;
             original.extend_from_slice(&self.original[run.clone()]);
-            for (column, fine_column) in coordinates.iter_mut().zip(&self.coordinates) {
+            for (column, fine_column) in columns.iter_mut().zip(&self.coordinates) {
                 column.extend_from_slice(&fine_column[run.clone()]);
             }
         }
         cell_starts.push(points as u32);
-        for column in &mut coordinates {
-            column.resize(points + LANES, f32::INFINITY);
-        }
         NeighborGrid {
             low: self.low,
             cell_size: self.cell_size * factor as f64,
             dims,
             cell_keys,
             cell_starts,
-            coordinates,
+            coordinates: columns.map(padded),
             original,
         }
     }
@@ -130,6 +127,12 @@ impl NeighborGrid {
         let [nx, ny, _] = self.dims;
         [key % nx, key / nx % ny, key / (nx * ny)]
     }
+}
+
+/// `column` followed by the [`LANES`] infinities the search reads past a run.
+fn padded(mut column: Vec<f32>) -> Vec<f32> {
+    column.resize(column.len() + LANES, f32::INFINITY);
+    column
 }
 
 /// `(sorting key, input index)` of every point, in cell order. A grid with

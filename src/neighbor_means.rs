@@ -5,10 +5,9 @@
 //! 5 x 5 x 5; a second, coarser grid of whole cells sized for the points
 //! still pending (isolated ones) answers those, widening its search while
 //! few remain; a `kiddo` k-d tree answers whatever is left (clouds of very
-//! uneven density). Every path
-//! measures the same f32 distances and sums them the same way
-//! ([`nearest_mean::mean_root`]), so a point's mean does not depend on which
-//! path found it, and none depends on the thread count.
+//! uneven density). Every path measures the same f32 distances and sums them
+//! the same way ([`nearest_mean::mean_root`]), so a point's mean does not
+//! depend on which path found it, and none depends on the thread count.
 
 use std::num::NonZeroUsize;
 
@@ -91,7 +90,7 @@ pub(crate) fn mean_neighbor_distances(
 /// records the means found and returns the positions still pending.
 fn settle(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64, means: &mut [f64]) -> Vec<u32> {
     let mut pending = Vec::new();
-    for found in search(grid, queries, k, radius, true) {
+    for found in search(grid, queries, k, radius) {
         match found {
             Found::Mean(index, mean) => means[index as usize] = mean,
             Found::Pending(position) => pending.push(position),
@@ -143,9 +142,11 @@ fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut 
 
 #[cfg(test)]
 mod tests {
+    use nalgebra::Point3;
     use proptest::prelude::*;
 
     use super::*;
+    use crate::cloud::bounding_box;
 
     /// Every point's mean by sorting its f32 squared distances to all points.
     fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {
@@ -166,19 +167,8 @@ mod tests {
     }
 
     fn bounds(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
-        let low = [0, 1, 2].map(|axis| {
-            points
-                .iter()
-                .map(|p| f64::from(p[axis]))
-                .fold(f64::INFINITY, f64::min)
-        });
-        let high = [0, 1, 2].map(|axis| {
-            points
-                .iter()
-                .map(|p| f64::from(p[axis]))
-                .fold(f64::NEG_INFINITY, f64::max)
-        });
-        (low, high)
+        let positions: Vec<Point3<f32>> = points.iter().map(|&point| Point3::from(point)).collect();
+        bounding_box(&positions).unwrap()
     }
 
     /// A dense patch, a sparse halo a hundred times wider, and exact
