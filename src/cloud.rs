@@ -255,7 +255,7 @@ pub(crate) fn is_finite(point: &Point3<f32>) -> bool {
 
 /// Whether `value` is NaN or infinite: all its exponent bits are set.
 #[inline(always)]
-fn is_non_finite(value: f32) -> bool {
+pub(crate) fn is_non_finite(value: f32) -> bool {
     const EXPONENT: u32 = 0x7f80_0000;
     value.to_bits() & EXPONENT == EXPONENT
 }
@@ -278,32 +278,6 @@ pub(crate) fn non_finite_error(positions: &[Point3<f32>], index: usize) -> Error
         index,
         position: positions[index].into(),
     }
-}
-
-/// The per-axis minimum and maximum of the positions, in f64.
-///
-/// # Errors
-/// [`Error::NonFinitePoint`] for the first non-finite position.
-pub(crate) fn bounding_box(positions: &[Point3<f32>]) -> Result<([f64; 3], [f64; 3])> {
-    let boxes = parallel::map_chunks(positions, |chunk_index, chunk| {
-        let mut low = [f32::INFINITY; 3];
-        let mut high = [f32::NEG_INFINITY; 3];
-        for (offset, point) in chunk.iter().enumerate() {
-            if !is_finite(point) {
-                return Err(chunk_index * parallel::CHUNK_LEN + offset);
-            }
-            for axis in 0..3 {
-                low[axis] = low[axis].min(point[axis]);
-                high[axis] = high[axis].max(point[axis]);
-            }
-        }
-        Ok((low, high))
-    });
-    let boxes = first_non_finite(positions, boxes)?;
-    let low = [0, 1, 2].map(|axis| f64::from(boxes.iter().map(|b| b.0[axis]).fold(f32::INFINITY, f32::min)));
-    let high =
-        [0, 1, 2].map(|axis| f64::from(boxes.iter().map(|b| b.1[axis]).fold(f32::NEG_INFINITY, f32::max)));
-    Ok((low, high))
 }
 
 #[cfg(test)]

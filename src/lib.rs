@@ -86,6 +86,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod bounds;
 mod centroid;
 mod cloud;
 mod error;

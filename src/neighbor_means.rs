@@ -146,7 +146,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::cloud::bounding_box;
+    use crate::bounds::bounding_box;
 
     /// Every point's mean by sorting its f32 squared distances to all points.
     fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {

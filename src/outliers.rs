@@ -4,7 +4,8 @@
 
 use nalgebra::Point3;
 
-use crate::cloud::{PointCloud, bounding_box};
+use crate::bounds::bounding_box;
+use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::neighbor_means;
 use crate::parallel;

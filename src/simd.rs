@@ -35,9 +35,26 @@ pub(crate) fn dispatch<K: Kernel>(kernel: K) -> K::Output {
     pulp::Arch::new().dispatch(Dispatched(kernel))
 }
 
+/// `value.floor() as u32` for `0 <= value < 2^32`, in operations that
+/// vectorise (Rust's saturating `as` compiles to a scalar conversion per
+/// lane): adding 2^52 to a whole number below 2^52 is exact and leaves it in
+/// the low bits of the mantissa.
+#[inline(always)]
+pub(crate) fn floor_to_u32(value: f64) -> u32 {
+    const TWO_POW_52: f64 = 4_503_599_627_370_496.0;
+    (value.floor() + TWO_POW_52).to_bits() as u32
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_to_u32_is_the_floor_over_the_whole_range() {
+        for value in [0.0, 0.25, 0.999_999_999, 1.0, 7.5, 65_535.9, 2_147_483_648.0, 4_294_967_295.999] {
+            assert_eq!(floor_to_u32(value), value.floor() as u32, "{value}");
+        }
+    }
 
     struct Sum<'a>(&'a [f64]);
 

@@ -8,21 +8,35 @@ use std::collections::HashMap;
 
 use nalgebra::{Point3, Vector3};
 
-use crate::cloud::{PointCloud, bounding_box};
+use crate::bounds::bounding_box;
+use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::fill::{self, ElementMap};
 use crate::parallel;
-use crate::shards::{SHARDS, Shards, table_hasher};
+use crate::shards::{SHARDS, ShardOf, Shards, shard_of_words, table_hasher};
+use crate::simd::{self, Kernel};
 
 /// Bits of a voxel index per axis: a voxel key packs three, so a grid may
 /// span 2^32 (about 4.3e9) voxels along each axis, 2^96 in all (PCL's
 /// 32-bit grid holds 2^31 in all).
 const INDEX_BITS: u32 = 32;
 
+/// Members whose voxels a shard works out together: a fixed trip count the
+/// compiler unrolls and vectorises.
+const BLOCK_LEN: usize = 16;
+
+/// A point as its shard sees it (20 bytes): what the shard needs to sum, so
+/// that it gathers nothing back from the cloud but normals.
+#[derive(Clone, Copy)]
+struct Member {
+    position: Point3<f32>,
+    index: u32,
+    color: [u8; 3],
+}
+
 /// One occupied voxel's running sums.
 #[derive(Clone, Copy)]
 struct Voxel {
-    first: usize,
+    first: u32,
     count: u32,
     position: Vector3<f64>,
     normal: Vector3<f64>,
@@ -31,7 +45,7 @@ struct Voxel {
 
 impl Voxel {
     /// No points yet; the first will be the one at `first`.
-    fn starting_at(first: usize) -> Self {
+    fn starting_at(first: u32) -> Self {
         Voxel {
             first,
             count: 0,
@@ -51,7 +65,7 @@ impl PointCloud {
     /// The grid starts at the cloud's minimum corner. Output order is
     /// deterministic: voxels in the order of their first point in the input.
     /// Sums are in f64, so centroids are exact to f32 rounding however many
-    /// points a voxel holds. Working memory is about 32 bytes a point besides
+    /// points a voxel holds. Working memory is about 20 bytes a point besides
     /// the result.
     ///
     /// # Errors
@@ -104,59 +118,138 @@ impl PointCloud {
             ));
         }
         let grid = Grid { origin, voxel_size };
-        // Cells in a pass of their own, where the divisions vectorise: 10%
-        // faster overall than computing each one inside the scatter.
-        let cells = fill::map_into_fresh(positions, &grid).expect("every position is finite");
         let colors = self.colors();
-        let shards = Shards::scatter(&cells, |index, &cell| {
-            let color = colors.map_or([0; 3], |colors| colors[index]);
-            Some((cell_key(cell), (index as u32, cell, positions[index], color)))
+        let shards = Shards::scatter(positions, &grid, |index, &position| Member {
+            position,
+            index: index as u32,
+            color: colors.map_or([0; 3], |colors| colors[index]),
         });
-        // The records hold everything the shards need (32 bytes a point).
-        drop(cells);
         let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
-            let mut slots = HashMap::with_capacity_and_hasher(shards.len(shard) / 4, table_hasher());
-            let mut voxels: Vec<Voxel> = Vec::new();
-            for &(index, cell, position, color) in shards.records(shard) {
-                let index = index as usize;
-                let slot = *slots.entry(cell_key(cell)).or_insert_with(|| {
-                    voxels.push(Voxel::starting_at(index));
-                    voxels.len() - 1
-                });
-                let voxel = &mut voxels[slot];
-                voxel.count += 1;
-                voxel.position += position.coords.cast::<f64>();
-                if let Some(normals) = self.normals() {
-                    voxel.normal += normals[index].cast::<f64>();
-                }
-                for (sum, channel) in voxel.color.iter_mut().zip(color) {
-                    *sum += u32::from(channel);
-                }
-            }
-            voxels
+            simd::dispatch(SumShard {
+                grid: &grid,
+                members: &shards,
+                shard,
+                normals: self.normals(),
+            })
         });
-        let mut voxels: Vec<Voxel> = per_shard.into_iter().flatten().collect();
-        parallel::sort_unstable_by_key(&mut voxels, |voxel| voxel.first);
-        Ok(self.voxel_centroids(&voxels))
+        let order = first_point_order(&per_shard, positions.len());
+        Ok(self.voxel_centroids(&per_shard, &order))
     }
 
-    /// The cloud of voxel centroids, with the attributes this cloud has.
-    fn voxel_centroids(&self, voxels: &[Voxel]) -> PointCloud {
-        let positions = parallel::map_collect(voxels, |v| {
+    /// The cloud of voxel centroids, with the attributes this cloud has, in
+    /// `order` (shard, place in shard).
+    fn voxel_centroids(&self, per_shard: &[Vec<Voxel>], order: &[(u32, u32)]) -> PointCloud {
+        let voxel = |&(shard, slot): &(u32, u32)| &per_shard[shard as usize][slot as usize];
+        let positions = parallel::map_collect(order, |place| {
+            let v = voxel(place);
             Point3::from(v.position / f64::from(v.count)).cast::<f32>()
         });
         let normals = self.normals().map(|normals| {
-            parallel::map_collect(voxels, |v| match v.normal.try_normalize(0.0) {
-                Some(unit) if unit.iter().all(|c| c.is_finite()) => unit.cast::<f32>(),
-                _ => normals[v.first],
+            parallel::map_collect(order, |place| {
+                let v = voxel(place);
+                match v.normal.try_normalize(0.0) {
+                    Some(unit) if unit.iter().all(|c| c.is_finite()) => unit.cast::<f32>(),
+                    _ => normals[v.first as usize],
+                }
             })
         });
         let colors = self.colors().map(|_| {
-            parallel::map_collect(voxels, |v| {
+            parallel::map_collect(order, |place| {
+                let v = voxel(place);
                 v.color.map(|sum| ((sum + v.count / 2) / v.count) as u8)
             })
         });
         PointCloud::from_parts(positions, normals, colors).expect("one attribute per voxel")
+    }
+}
+
+/// Each voxel's place in the output, `(shard, place in shard)` in the order
+/// of the voxels' first points: a voxel's rank among the first points, read
+/// off a bitmap of them.
+fn first_point_order(per_shard: &[Vec<Voxel>], len: usize) -> Vec<(u32, u32)> {
+    let mut firsts = vec![0u64; len.div_ceil(64)];
+    for voxel in per_shard.iter().flatten() {
+        firsts[voxel.first as usize / 64] |= 1 << (voxel.first % 64);
+    }
+    let mut before = Vec::with_capacity(firsts.len());
+    let mut total = 0u32;
+    for word in &firsts {
+        before.push(total);
+        total += word.count_ones();
+    }
+    let mut order = vec![(0, 0); total as usize];
+    for (shard, voxels) in per_shard.iter().enumerate() {
+        for (slot, voxel) in voxels.iter().enumerate() {
+            let (word, bit) = (voxel.first as usize / 64, voxel.first % 64);
+            let rank = before[word] + (firsts[word] & ((1 << bit) - 1)).count_ones();
+            order[rank as usize] = (shard as u32, slot as u32);
+        }
+    }
+    order
+}
+
+/// The voxels of one shard, summed over its members in input order.
+struct SumShard<'a> {
+    grid: &'a Grid,
+    members: &'a Shards<Member>,
+    shard: usize,
+    normals: Option<&'a [Vector3<f32>]>,
+}
+
+impl Kernel for SumShard<'_> {
+    type Output = Vec<Voxel>;
+
+    #[inline(always)]
+    fn run(self) -> Vec<Voxel> {
+        let mut sums = VoxelSums {
+            slots: HashMap::with_capacity_and_hasher(self.members.len(self.shard) / 4, table_hasher()),
+            voxels: Vec::new(),
+            normals: self.normals,
+        };
+        for list in self.members.lists(self.shard) {
+            let (blocks, tail) = list.as_chunks::<BLOCK_LEN>();
+            for block in blocks {
+                let mut cells = [[0; 3]; BLOCK_LEN];
+                for (cell, member) in cells.iter_mut().zip(block) {
+                    *cell = self.grid.cell(&member.position);
+                }
+                for (member, &cell) in block.iter().zip(&cells) {
+                    sums.add(member, cell);
+                }
+            }
+            for member in tail {
+                sums.add(member, self.grid.cell(&member.position));
+            }
+        }
+        sums.voxels
+    }
+}
+
+/// The voxels of a shard so far, and where each one's key finds it.
+struct VoxelSums<'a> {
+    slots: HashMap<u128, u32, foldhash::fast::FixedState>,
+    voxels: Vec<Voxel>,
+    normals: Option<&'a [Vector3<f32>]>,
+}
+
+impl VoxelSums<'_> {
+    /// Adds `member`, of voxel `cell`.
+    #[inline(always)]
+    fn add(&mut self, member: &Member, cell: [u32; 3]) {
+        let voxels = &mut self.voxels;
+        let slot = *self.slots.entry(cell_key(cell)).or_insert_with(|| {
+            voxels.push(Voxel::starting_at(member.index));
+            (voxels.len() - 1) as u32
+        });
+        let voxel = &mut voxels[slot as usize];
+        voxel.count += 1;
+        voxel.position += member.position.coords.cast::<f64>();
+        if let Some(normals) = self.normals {
+            voxel.normal += normals[member.index as usize].cast::<f64>();
+        }
+        for (sum, channel) in voxel.color.iter_mut().zip(member.color) {
+            *sum += u32::from(channel);
+        }
     }
 }
 
@@ -166,20 +259,21 @@ struct Grid {
     voxel_size: f64,
 }
 
-impl ElementMap for Grid {
-    type In = Point3<f32>;
-    type Out = [u32; 3];
-
+impl Grid {
     /// The voxel of a point at or beyond `origin` whose voxel index fits a
-    /// `u32` (both checked by the caller), so truncation is the floor.
+    /// `u32` (both checked by the caller).
     #[inline(always)]
-    fn map(&self, point: &Point3<f32>) -> [u32; 3] {
-        [0, 1, 2].map(|axis| ((f64::from(point[axis]) - self.origin[axis]) / self.voxel_size) as u32)
+    fn cell(&self, point: &Point3<f32>) -> [u32; 3] {
+        [0, 1, 2].map(|axis| simd::floor_to_u32((f64::from(point[axis]) - self.origin[axis]) / self.voxel_size))
     }
+}
+
+impl ShardOf for Grid {
+    type Item = Point3<f32>;
 
     #[inline(always)]
-    fn is_valid(&self, _point: &Point3<f32>) -> bool {
-        true
+    fn shard(&self, point: &Point3<f32>) -> u16 {
+        shard_of_words(self.cell(point))
     }
 }
 

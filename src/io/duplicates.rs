@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use nalgebra::Point3;
 
 use crate::parallel;
-use crate::shards::{SHARDS, Shards, table_hasher};
+use crate::shards::{SHARDS, SKIPPED, ShardOf, Shards, shard_of_words, table_hasher};
 
 /// The sorted indices of the points (among those for which `considered`
 /// holds) whose position equals that of an earlier considered point.
@@ -18,9 +18,7 @@ where
 {
     // Records hold the index alone (4 bytes a point): at 100M points the
     // memory matters more than gathering each position back.
-    let shards = Shards::scatter(positions, |index, p| {
-        considered(p).then(|| (key(p), index as u32))
-    });
+    let shards = Shards::scatter(positions, &ByBits(considered), |index, _| index as u32);
     let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
         let mut seen = HashSet::with_capacity_and_hasher(shards.len(shard), table_hasher());
         shards
@@ -34,9 +32,27 @@ where
     duplicates
 }
 
+/// Shards considered points by the bits of their position.
+struct ByBits<C>(C);
+
+impl<C: Fn(&Point3<f32>) -> bool + Sync> ShardOf for ByBits<C> {
+    type Item = Point3<f32>;
+
+    #[inline(always)]
+    fn shard(&self, point: &Point3<f32>) -> u16 {
+        if (self.0)(point) { shard_of_words(bits(point)) } else { SKIPPED }
+    }
+}
+
+/// The bit patterns of a position's coordinates, with `-0.0` made `0.0`.
+#[inline(always)]
+fn bits(point: &Point3<f32>) -> [u32; 3] {
+    [point.x, point.y, point.z].map(|v| (v + 0.0).to_bits())
+}
+
 /// The bit pattern of a position as one integer, with `-0.0` made `0.0`.
 fn key(point: &Point3<f32>) -> u128 {
-    let [x, y, z] = [point.x, point.y, point.z].map(|v| u128::from((v + 0.0).to_bits()));
+    let [x, y, z] = bits(point).map(u128::from);
     x | y << 32 | z << 64
 }
 
