@@ -35,11 +35,17 @@ pub(crate) trait ShardOf: Sync {
 /// part. Plain integer arithmetic, so a block of keys vectorises.
 #[inline(always)]
 pub(crate) fn shard_of_words(words: [u32; 3]) -> u16 {
+    (mix_words(words) >> (64 - SHARD_BITS)) as u16
+}
+
+/// The sum (by xor) of the words' multiplicative hashes, whose top bits
+/// [`shard_of_words`] takes.
+#[inline(always)]
+pub(crate) fn mix_words(words: [u32; 3]) -> u64 {
     const MULTIPLIERS: [u64; 3] = [0x9e37_79b9_7f4a_7c15, 0xc2b2_ae3d_27d4_eb4f, 0x1656_67b1_9e37_79f9];
-    let mixed = (u64::from(words[0]).wrapping_mul(MULTIPLIERS[0]))
+    (u64::from(words[0]).wrapping_mul(MULTIPLIERS[0]))
         ^ (u64::from(words[1]).wrapping_mul(MULTIPLIERS[1]))
-        ^ (u64::from(words[2]).wrapping_mul(MULTIPLIERS[2]));
-    (mixed >> (64 - SHARD_BITS)) as u16
+        ^ (u64::from(words[2]).wrapping_mul(MULTIPLIERS[2]))
 }
 
 /// The hasher of per-shard tables: independent of [`shard_of_words`], whose

@@ -4,15 +4,14 @@
 //! visiting its points in input order, so every sum is added in input order
 //! whatever the thread count.
 
-use std::collections::HashMap;
-
+use hashbrown::HashTable;
 use nalgebra::{Point3, Vector3};
 
 use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::parallel;
-use crate::shards::{SHARDS, ShardOf, Shards, shard_of_words, table_hasher};
+use crate::shards::{self, SHARDS, ShardOf, Shards, shard_of_words};
 use crate::simd::{self, Kernel};
 
 /// Bits of a voxel index per axis: a voxel key packs three, so a grid may
@@ -202,7 +201,7 @@ impl Kernel for SumShard<'_> {
     #[inline(always)]
     fn run(self) -> Vec<Voxel> {
         let mut sums = VoxelSums {
-            slots: HashMap::with_capacity_and_hasher(self.members.len(self.shard) / 4, table_hasher()),
+            slots: HashTable::with_capacity(self.members.len(self.shard) / 4),
             voxels: Vec::new(),
             normals: self.normals,
         };
@@ -210,38 +209,45 @@ impl Kernel for SumShard<'_> {
             let (blocks, tail) = list.as_chunks::<BLOCK_LEN>();
             for block in blocks {
                 let mut cells = [[0; 3]; BLOCK_LEN];
-                for (cell, member) in cells.iter_mut().zip(block) {
+                let mut hashes = [0; BLOCK_LEN];
+                for ((cell, hash), member) in cells.iter_mut().zip(&mut hashes).zip(block) {
                     *cell = self.grid.cell(&member.position);
+                    *hash = table_hash(*cell);
                 }
-                for (member, &cell) in block.iter().zip(&cells) {
-                    sums.add(member, cell);
+                for ((member, &cell), &hash) in block.iter().zip(&cells).zip(&hashes) {
+                    sums.add(member, cell, hash);
                 }
             }
             for member in tail {
-                sums.add(member, self.grid.cell(&member.position));
+                let cell = self.grid.cell(&member.position);
+                sums.add(member, cell, table_hash(cell));
             }
         }
         sums.voxels
     }
 }
 
-/// The voxels of a shard so far, and where each one's key finds it.
+/// The voxels of a shard so far, and where each one's cell finds it.
 struct VoxelSums<'a> {
-    slots: HashMap<u128, u32, foldhash::fast::FixedState>,
+    slots: HashTable<([u32; 3], u32)>,
     voxels: Vec<Voxel>,
     normals: Option<&'a [Vector3<f32>]>,
 }
 
 impl VoxelSums<'_> {
-    /// Adds `member`, of voxel `cell`.
+    /// Adds `member`, of voxel `cell` whose [`table_hash`] is `hash`.
     #[inline(always)]
-    fn add(&mut self, member: &Member, cell: [u32; 3]) {
-        let voxels = &mut self.voxels;
-        let slot = *self.slots.entry(cell_key(cell)).or_insert_with(|| {
-            voxels.push(Voxel::starting_at(member.index));
-            (voxels.len() - 1) as u32
-        });
-        let voxel = &mut voxels[slot as usize];
+    fn add(&mut self, member: &Member, cell: [u32; 3], hash: u64) {
+        let slot = match self.slots.find(hash, |&(known, _)| known == cell) {
+            Some(&(_, slot)) => slot,
+            None => {
+                let slot = self.voxels.len() as u32;
+                self.voxels.push(Voxel::starting_at(member.index));
+                self.slots.insert_unique(hash, (cell, slot), |&(known, _)| table_hash(known));
+                slot
+            }
+        };
+        let voxel = &mut self.voxels[slot as usize];
         voxel.count += 1;
         voxel.position += member.position.coords.cast::<f64>();
         if let Some(normals) = self.normals {
@@ -251,6 +257,16 @@ impl VoxelSums<'_> {
             *sum += u32::from(channel);
         }
     }
+}
+
+/// The hash of a voxel in its shard's table: [`shard_of_words`]'s mix
+/// folded and multiplied again, so that its top bits (the table's tags) and
+/// low bits (its buckets) vary within a shard. Plain integer arithmetic, so
+/// a block of them vectorises.
+#[inline(always)]
+fn table_hash(cell: [u32; 3]) -> u64 {
+    let mixed = shards::mix_words(cell);
+    (mixed ^ mixed >> 29).wrapping_mul(0xbf58_476d_1ce4_e5b9)
 }
 
 /// The voxel grid: cubes of edge `voxel_size` from the `origin` corner.
@@ -277,8 +293,3 @@ impl ShardOf for Grid {
     }
 }
 
-/// A voxel's three indices as one hash key.
-#[inline]
-fn cell_key([x, y, z]: [u32; 3]) -> u128 {
-    u128::from(x) << 64 | u128::from(y) << 32 | u128::from(z)
-}
