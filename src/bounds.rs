@@ -64,7 +64,15 @@ impl Kernel for ChunkBounds<'_> {
             return None;
         }
         let axis_bounds = |lanes: &[f32; BLOCK_LEN], pick: fn(f32, f32) -> f32| {
-            [0, 1, 2].map(|axis| lanes.iter().skip(axis).step_by(3).copied().reduce(pick).expect("lanes"))
+            [0, 1, 2].map(|axis| {
+                lanes
+                    .iter()
+                    .skip(axis)
+                    .step_by(3)
+                    .copied()
+                    .reduce(pick)
+                    .expect("lanes")
+            })
         };
         Some((axis_bounds(&low, f32::min), axis_bounds(&high, f32::max)))
     }
@@ -87,8 +95,16 @@ mod tests {
             let (low, high) = bounding_box(&positions).unwrap();
             for axis in 0..3 {
                 let values = positions.iter().map(|p| f64::from(p[axis]));
-                assert_eq!(low[axis], values.clone().fold(f64::INFINITY, f64::min), "len {len} axis {axis}");
-                assert_eq!(high[axis], values.fold(f64::NEG_INFINITY, f64::max), "len {len} axis {axis}");
+                assert_eq!(
+                    low[axis],
+                    values.clone().fold(f64::INFINITY, f64::min),
+                    "len {len} axis {axis}"
+                );
+                assert_eq!(
+                    high[axis],
+                    values.fold(f64::NEG_INFINITY, f64::max),
+                    "len {len} axis {axis}"
+                );
             }
         }
     }

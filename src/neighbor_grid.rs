@@ -8,6 +8,7 @@
 
 use crate::fill::{self, ElementMap};
 use crate::parallel;
+use crate::simd;
 use crate::wide::LANES;
 
 /// At most 2^18 cells along an axis, so a cell key and its sub-cell fit 64 bits.
@@ -56,11 +57,10 @@ impl NeighborGrid {
         cell_starts.push(sorted.len() as u32);
         let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
         drop(sorted);
-        let axis = |axis: usize| {
-            padded(parallel::map_collect(&original, |&index| {
-                points[index as usize][axis]
-            }))
-        };
+        // One gather of whole points (a cache miss each), then three
+        // sequential passes, rather than three gathers.
+        let gathered: Vec<[f32; 3]> = parallel::map_collect(&original, |&index| points[index as usize]);
+        let axis = |axis: usize| padded(parallel::map_collect(&gathered, |point| point[axis]));
         let coordinates = [axis(0), axis(1), axis(2)];
         NeighborGrid {
             low,
@@ -205,9 +205,10 @@ impl CellIndexer {
         let mut cell = [0u64; 3];
         let mut sub_cell = 0;
         for axis in 0..3 {
-            let offset = (f64::from(point[axis]) - self.low[axis]) * self.inverse_size;
-            cell[axis] = (offset as u64).min(self.dims[axis] - 1);
-            let eighth = ((offset - cell[axis] as f64) * 8.0) as u64 & 7;
+            // Clamped: a point rounded to f32 may sit a hair below `low`.
+            let offset = ((f64::from(point[axis]) - self.low[axis]) * self.inverse_size).max(0.0);
+            cell[axis] = u64::from(simd::floor_to_u32(offset)).min(self.dims[axis] - 1);
+            let eighth = u64::from(simd::floor_to_u32((offset - cell[axis] as f64) * 8.0)) & 7;
             sub_cell |= spread_3(eighth) << axis;
         }
         ((cell[2] * ny + cell[1]) * nx + cell[0]) << SUB_CELL_BITS | sub_cell
@@ -233,4 +234,18 @@ impl ElementMap for CellIndexer {
 #[inline(always)]
 fn spread_3(bits: u64) -> u64 {
     (bits & 1) | (bits & 2) << 2 | (bits & 4) << 4
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn points_a_hair_outside_the_box_take_the_edge_cells() {
+        let indexer = CellIndexer::new([0.0; 3], 1.0, [4, 4, 4]);
+        let below = [-1e-7f32, 0.5, 3.999];
+        let beyond = [4.0000005f32, 2.5, 0.0];
+        assert_eq!(indexer.key(&below) >> SUB_CELL_BITS, (3 * 4) * 4);
+        assert_eq!(indexer.key(&beyond) >> SUB_CELL_BITS, 2 * 4 + 3);
+    }
 }

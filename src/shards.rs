@@ -42,7 +42,11 @@ pub(crate) fn shard_of_words(words: [u32; 3]) -> u16 {
 /// [`shard_of_words`] takes.
 #[inline(always)]
 pub(crate) fn mix_words(words: [u32; 3]) -> u64 {
-    const MULTIPLIERS: [u64; 3] = [0x9e37_79b9_7f4a_7c15, 0xc2b2_ae3d_27d4_eb4f, 0x1656_67b1_9e37_79f9];
+    const MULTIPLIERS: [u64; 3] = [
+        0x9e37_79b9_7f4a_7c15,
+        0xc2b2_ae3d_27d4_eb4f,
+        0x1656_67b1_9e37_79f9,
+    ];
     (u64::from(words[0]).wrapping_mul(MULTIPLIERS[0]))
         ^ (u64::from(words[1]).wrapping_mul(MULTIPLIERS[1]))
         ^ (u64::from(words[2]).wrapping_mul(MULTIPLIERS[2]))
@@ -93,7 +97,10 @@ impl<R: Copy + Send + Sync> Shards<R> {
             // where the shard ends as the records go in.
             let taken = starts[SHARDS + 1];
             let Some(first) = shards.iter().position(|&shard| shard != SKIPPED) else {
-                return Unit { records: Vec::new(), starts: vec![0; SHARDS + 1] };
+                return Unit {
+                    records: Vec::new(),
+                    starts: vec![0; SHARDS + 1],
+                };
             };
             let mut records = vec![record(start + first, &chunk[first]); taken];
             for (offset, (item, &shard)) in chunk.iter().zip(&shards).enumerate().skip(first) {
@@ -165,13 +172,19 @@ mod tests {
 
         #[inline(always)]
         fn shard(&self, item: &u32) -> u16 {
-            if *item == 0 { SKIPPED } else { shard_of_words([*item, 0, 0]) }
+            if *item == 0 {
+                SKIPPED
+            } else {
+                shard_of_words([*item, 0, 0])
+            }
         }
     }
 
     #[test]
     fn every_record_but_the_skipped_lands_in_its_shard_in_item_order() {
-        let items: Vec<u32> = (0..parallel::CHUNK_LEN as u32 * 2 + 37).map(|i| i % 5000).collect();
+        let items: Vec<u32> = (0..parallel::CHUNK_LEN as u32 * 2 + 37)
+            .map(|i| i % 5000)
+            .collect();
         let shards = Shards::scatter(&items, &ByValue, |index, &value| (index, value));
         let mut total = 0;
         for shard in 0..SHARDS {

@@ -51,7 +51,16 @@ mod tests {
 
     #[test]
     fn floor_to_u32_is_the_floor_over_the_whole_range() {
-        for value in [0.0, 0.25, 0.999_999_999, 1.0, 7.5, 65_535.9, 2_147_483_648.0, 4_294_967_295.999] {
+        for value in [
+            0.0,
+            0.25,
+            0.999_999_999,
+            1.0,
+            7.5,
+            65_535.9,
+            2_147_483_648.0,
+            4_294_967_295.999,
+        ] {
             assert_eq!(floor_to_u32(value), value.floor() as u32, "{value}");
         }
     }

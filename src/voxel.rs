@@ -243,7 +243,8 @@ impl VoxelSums<'_> {
             None => {
                 let slot = self.voxels.len() as u32;
                 self.voxels.push(Voxel::starting_at(member.index));
-                self.slots.insert_unique(hash, (cell, slot), |&(known, _)| table_hash(known));
+                self.slots
+                    .insert_unique(hash, (cell, slot), |&(known, _)| table_hash(known));
                 slot
             }
         };
@@ -280,7 +281,8 @@ impl Grid {
     /// `u32` (both checked by the caller).
     #[inline(always)]
     fn cell(&self, point: &Point3<f32>) -> [u32; 3] {
-        [0, 1, 2].map(|axis| simd::floor_to_u32((f64::from(point[axis]) - self.origin[axis]) / self.voxel_size))
+        [0, 1, 2]
+            .map(|axis| simd::floor_to_u32((f64::from(point[axis]) - self.origin[axis]) / self.voxel_size))
     }
 }
 
@@ -292,4 +294,3 @@ impl ShardOf for Grid {
         shard_of_words(self.cell(point))
     }
 }
-

@@ -40,7 +40,11 @@ impl<C: Fn(&Point3<f32>) -> bool + Sync> ShardOf for ByBits<C> {
 
     #[inline(always)]
     fn shard(&self, point: &Point3<f32>) -> u16 {
-        if (self.0)(point) { shard_of_words(bits(point)) } else { SKIPPED }
+        if (self.0)(point) {
+            shard_of_words(bits(point))
+        } else {
+            SKIPPED
+        }
     }
 }
 
