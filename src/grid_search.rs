@@ -9,6 +9,7 @@
 //! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
 //! metric, so a point's answer is the same whichever search finds it.
 
+use crate::mean_slots::MeanSlots;
 use crate::near_candidates::Candidates;
 use crate::nearest_mean::{Selection, nearest_mean};
 use crate::neighbor_grid::NeighborGrid;
@@ -23,27 +24,27 @@ const QUERIES_PER_TASK: usize = 4096;
 /// and of the f32 distances.
 const FACE_MARGIN: f64 = 1e-5;
 
-/// What [`search`] found for one query.
-pub(crate) enum Found {
-    /// The mean distance of the point at this input index.
-    Mean(u32, f64),
-    /// The point at this position in cell order needs a wider search.
-    Pending(u32),
-}
-
 /// Searches `radius` cells around the cells of `queries` (positions in cell
-/// order, ascending) for each one's `k` nearest other points.
-pub(crate) fn search(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64) -> Vec<Found> {
+/// order, ascending) for each one's `k` nearest other points, records the
+/// means it finds in `means` and returns the positions still pending, in order.
+pub(crate) fn search(
+    grid: &NeighborGrid,
+    queries: &[u32],
+    k: usize,
+    radius: u64,
+    means: &MeanSlots,
+) -> Vec<u32> {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
-    let found = parallel::map_parts(tasks, |_, queries| {
+    let pending = parallel::map_parts(tasks, |_, queries| {
         dispatch(SearchTask {
             grid,
             queries,
             k,
             radius,
+            means,
         })
     });
-    found.into_iter().flatten().collect()
+    pending.into_iter().flatten().collect()
 }
 
 /// The search for a run of queries.
@@ -52,6 +53,7 @@ struct SearchTask<'a> {
     queries: &'a [u32],
     k: usize,
     radius: u64,
+    means: &'a MeanSlots,
 }
 
 /// Reusable buffers of one task.
@@ -61,10 +63,10 @@ struct Scratch<'a> {
 }
 
 impl Kernel for SearchTask<'_> {
-    type Output = Vec<Found>;
+    type Output = Vec<u32>;
 
     #[inline(always)]
-    fn run(self) -> Vec<Found> {
+    fn run(self) -> Vec<u32> {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
@@ -72,7 +74,7 @@ impl Kernel for SearchTask<'_> {
             candidates: Candidates::new(grid.columns()),
             selection: Selection::default(),
         };
-        let mut found = Vec::with_capacity(self.queries.len());
+        let mut pending = Vec::new();
         let mut reach = None;
         let mut cell = None::<usize>;
         let mut faces = [(0.0, 0.0); 3];
@@ -87,13 +89,13 @@ impl Kernel for SearchTask<'_> {
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
             match mean_distance(query, &faces, reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
-                    found.push(Found::Mean(grid.original()[position as usize], mean));
+                    self.means.set(grid.original()[position as usize], mean);
                     reach = Some(farthest);
                 }
-                None => found.push(Found::Pending(position)),
+                None => pending.push(position),
             }
         }
-        found
+        pending
     }
 }
 

@@ -96,6 +96,7 @@ mod footprint;
 mod grid_search;
 mod interop;
 pub mod io;
+mod mean_slots;
 mod near_candidates;
 mod nearest_mean;
 mod neighbor_grid;

@@ -45,16 +45,7 @@ impl NeighborGrid {
         let dims = [0, 1, 2].map(|axis| ((high[axis] - low[axis]) / cell_size) as u64 + 1);
         let indexer = CellIndexer::new(low, cell_size, dims);
         let sorted = sort_by_cell(points, &indexer);
-        let mut cell_keys = Vec::new();
-        let mut cell_starts = Vec::new();
-        for (position, &(sorting_key, _)) in sorted.iter().enumerate() {
-            let key = sorting_key >> SUB_CELL_BITS;
-            if cell_keys.last() != Some(&key) {
-                cell_keys.push(key);
-                cell_starts.push(position as u32);
-            }
-        }
-        cell_starts.push(sorted.len() as u32);
+        let (cell_keys, cell_starts) = occupied_cells(&sorted);
         let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
         drop(sorted);
         // One gather of whole points (a cache miss each), then three
@@ -127,6 +118,33 @@ impl NeighborGrid {
         let [nx, ny, _] = self.dims;
         [key % nx, key / nx % ny, key / (nx * ny)]
     }
+}
+
+/// The distinct cells of points sorted by key, and where each starts, then
+/// the point count: found per work unit (a cell starts where the key's cell
+/// differs from the point before) and joined in order.
+fn occupied_cells(sorted: &[(u64, u32)]) -> (Vec<u64>, Vec<u32>) {
+    let cell_of = |position: usize| sorted[position].0 >> SUB_CELL_BITS;
+    let per_unit = parallel::map_chunks(sorted, |chunk_index, chunk| {
+        let start = chunk_index * parallel::CHUNK_LEN;
+        (start..start + chunk.len())
+            .filter(|&position| position == 0 || cell_of(position) != cell_of(position - 1))
+            .map(|position| (cell_of(position), position as u32))
+            .collect::<Vec<_>>()
+    });
+    let lens: Vec<usize> = per_unit.iter().map(Vec::len).collect();
+    let cell_keys = fill::fill_pieces(&lens, |unit, piece| {
+        for &(cell, _) in &per_unit[unit] {
+            piece.extend_from_slice(&[cell]);
+        }
+    });
+    let mut cell_starts = fill::fill_pieces(&lens, |unit, piece| {
+        for &(_, start) in &per_unit[unit] {
+            piece.extend_from_slice(&[start]);
+        }
+    });
+    cell_starts.push(sorted.len() as u32);
+    (cell_keys, cell_starts)
 }
 
 /// `column` followed by the [`LANES`] infinities the search reads past a run.

@@ -15,7 +15,8 @@ use kiddo::leaf_strategy::VecOfArenas;
 use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
 
 use crate::error::{Error, Result};
-use crate::grid_search::{Found, search};
+use crate::grid_search::search;
+use crate::mean_slots::MeanSlots;
 use crate::nearest_mean;
 use crate::neighbor_grid::NeighborGrid;
 use crate::neighbor_scale::typical_kth_distance;
@@ -46,15 +47,15 @@ pub(crate) fn mean_neighbor_distances(
     high: [f64; 3],
     k: usize,
 ) -> Result<Vec<f64>> {
-    let mut means = vec![f64::NAN; points.len()];
+    let means = MeanSlots::new(points.len());
     let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
-    let pending = settle(&fine, &everything, k, 1, &mut means);
-    let pending = settle(&fine, &pending, k, 2, &mut means);
+    let pending = search(&fine, &everything, k, 1, &means);
+    let pending = search(&fine, &pending, k, 2, &means);
     let pending = original_indices(&fine, &pending);
     if pending.is_empty() {
-        return Ok(means);
+        return Ok(means.into_means());
     }
     let coarse_size = if pending.len() > k {
         let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
@@ -68,7 +69,7 @@ pub(crate) fn mean_neighbor_distances(
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
     while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
-        queries = settle(&coarse, &queries, k, radius, &mut means);
+        queries = search(&coarse, &queries, k, radius, &means);
         if radius >= widest {
             break;
         }
@@ -81,22 +82,9 @@ pub(crate) fn mean_neighbor_distances(
     let pending = original_indices(&coarse, &queries);
     drop(coarse);
     if !pending.is_empty() {
-        answer_with_tree(points, &pending, k, &mut means)?;
+        answer_with_tree(points, &pending, k, &means)?;
     }
-    Ok(means)
-}
-
-/// Searches `radius` cells around `queries` (positions in `grid`'s order),
-/// records the means found and returns the positions still pending.
-fn settle(grid: &NeighborGrid, queries: &[u32], k: usize, radius: u64, means: &mut [f64]) -> Vec<u32> {
-    let mut pending = Vec::new();
-    for found in search(grid, queries, k, radius) {
-        match found {
-            Found::Mean(index, mean) => means[index as usize] = mean,
-            Found::Pending(position) => pending.push(position),
-        }
-    }
-    pending
+    Ok(means.into_means())
 }
 
 /// The input indices of `positions` in `grid`'s order, ascending.
@@ -122,7 +110,7 @@ fn grid_positions(grid: &NeighborGrid, indices: &[u32]) -> Vec<u32> {
 
 /// Answers the points at the input `indices` with a k-d tree over all of
 /// `points`.
-fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut [f64]) -> Result<()> {
+fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &MeanSlots) -> Result<()> {
     let tree: NeighbourTree = KdTree::new_from_slice(points)
         .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
     let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
@@ -135,7 +123,7 @@ fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &mut 
         nearest_mean::mean_root(Wide::new(false), &squared, k)
     });
     for (&index, mean) in indices.iter().zip(answers) {
-        means[index as usize] = mean;
+        means.set(index, mean);
     }
     Ok(())
 }
@@ -207,9 +195,10 @@ mod tests {
         #[test]
         fn tree_means_are_the_brute_force_means_bit_for_bit(points in uneven_cloud(), k in 1usize..24) {
             prop_assume!(points.len() > k);
-            let mut means = vec![f64::NAN; points.len()];
+            let slots = MeanSlots::new(points.len());
             let every: Vec<u32> = (0..points.len() as u32).collect();
-            answer_with_tree(&points, &every, k, &mut means).unwrap();
+            answer_with_tree(&points, &every, k, &slots).unwrap();
+            let means = slots.into_means();
             let expected = brute_force(&points, k);
             for (mean, expected) in means.iter().zip(&expected) {
                 prop_assert_eq!(mean.to_bits(), expected.to_bits());

@@ -7,6 +7,7 @@ use nalgebra::Point3;
 use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
+use crate::fill;
 use crate::neighbor_means;
 use crate::parallel;
 use crate::partition::Partition;
@@ -111,17 +112,9 @@ impl PointCloud {
         }
         let mean_distances = mean_neighbor_distances(self.positions(), k)?;
         let n = mean_distances.len() as f64;
-        let mean = mean_distances.iter().sum::<f64>() / n;
-        let variance = mean_distances
-            .iter()
-            .map(|d| (d - mean) * (d - mean))
-            .sum::<f64>()
-            / (n - 1.0);
-        let limit = mean + ratio * variance.sqrt();
-        let kept = (0..mean_distances.len())
-            .filter(|&i| mean_distances[i] <= limit)
-            .collect();
-        Ok(Partition::from_kept(kept, self.len()))
+        let mean = chunked_sum(&mean_distances, |d| d) / n;
+        let variance = chunked_sum(&mean_distances, |d| (d - mean) * (d - mean)) / (n - 1.0);
+        Ok(split_at_limit(&mean_distances, mean + ratio * variance.sqrt()))
     }
 
     /// The points statistical outlier removal keeps, in input order with all
@@ -139,6 +132,39 @@ impl PointCloud {
     pub fn remove_statistical_outliers(&self, params: &OutlierRemoval) -> Result<PointCloud> {
         let split = self.statistical_outliers(params)?;
         Ok(self.gather(&split.kept))
+    }
+}
+
+/// The sum of `term` of every value: per work unit, then across units in
+/// order, so the same whatever the thread count.
+fn chunked_sum(values: &[f64], term: impl Fn(f64) -> f64 + Sync + Send) -> f64 {
+    parallel::map_chunks(values, |_, chunk| chunk.iter().map(|&value| term(value)).sum::<f64>())
+        .iter()
+        .sum()
+}
+
+/// The points whose mean distance is `<= limit` (kept) and the others, both
+/// sorted, found per work unit and joined in order.
+fn split_at_limit(mean_distances: &[f64], limit: f64) -> Partition {
+    let sides = parallel::map_chunks(mean_distances, |chunk_index, chunk| {
+        let start = chunk_index * parallel::CHUNK_LEN;
+        let (mut kept, mut removed) = (Vec::new(), Vec::new());
+        for (offset, &distance) in chunk.iter().enumerate() {
+            if distance <= limit {
+                kept.push(start + offset);
+            } else {
+                removed.push(start + offset);
+            }
+        }
+        (kept, removed)
+    });
+    let join = |side: fn(&(Vec<usize>, Vec<usize>)) -> &Vec<usize>| {
+        let lens: Vec<usize> = sides.iter().map(|unit| side(unit).len()).collect();
+        fill::fill_pieces(&lens, |unit, piece| piece.extend_from_slice(side(&sides[unit])))
+    };
+    Partition {
+        kept: join(|unit| &unit.0),
+        removed: join(|unit| &unit.1),
     }
 }
 
