@@ -158,14 +158,18 @@ fn split_at_limit(mean_distances: &[f64], limit: f64) -> Partition {
         }
         (kept, removed)
     });
-    let join = |side: fn(&(Vec<usize>, Vec<usize>)) -> &Vec<usize>| {
-        let lens: Vec<usize> = sides.iter().map(|unit| side(unit).len()).collect();
-        fill::fill_pieces(&lens, |unit, piece| piece.extend_from_slice(side(&sides[unit])))
-    };
+    let kept: Vec<&[usize]> = sides.iter().map(|(kept, _)| kept.as_slice()).collect();
+    let removed: Vec<&[usize]> = sides.iter().map(|(_, removed)| removed.as_slice()).collect();
     Partition {
-        kept: join(|unit| &unit.0),
-        removed: join(|unit| &unit.1),
+        kept: joined(&kept),
+        removed: joined(&removed),
     }
+}
+
+/// The `parts` one after another, copied in parallel.
+fn joined(parts: &[&[usize]]) -> Vec<usize> {
+    let lens: Vec<usize> = parts.iter().map(|part| part.len()).collect();
+    fill::fill_pieces(&lens, |part, piece| piece.extend_from_slice(parts[part]))
 }
 
 /// Every point's mean distance to its `k` nearest other points, in f64,
