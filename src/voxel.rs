@@ -64,8 +64,9 @@ impl PointCloud {
     /// The grid starts at the cloud's minimum corner. Output order is
     /// deterministic: voxels in the order of their first point in the input.
     /// Sums are in f64, so centroids are exact to f32 rounding however many
-    /// points a voxel holds. Working memory is about 20 bytes a point besides
-    /// the result.
+    /// points a voxel holds. Working memory peaks at about 30 bytes a point
+    /// beyond the cloud (a 20-byte record of each point, then the voxels'
+    /// sums; measured 30.7 at 1M points and 25.8 at 4M on the tabletop scene).
     ///
     /// # Errors
     /// `voxel_size` not finite or `<= 0`, or so small that a voxel index
