@@ -14,6 +14,9 @@ use crate::wide::LANES;
 /// At most 2^18 cells along an axis, so a cell key and its sub-cell fit 64 bits.
 const MAX_CELL_BITS: u32 = 18;
 
+/// Fine cells whose points one task moves into a coarser grid.
+const CELLS_PER_PART: usize = 2048;
+
 /// Bits of the Morton code that orders points within a cell (8 x 8 x 8 sub-cells).
 const SUB_CELL_BITS: u32 = 9;
 
@@ -76,29 +79,48 @@ impl NeighborGrid {
         });
         parallel::sort_unstable_by_key(&mut order, |&pair| pair);
         let points = self.original.len();
+        let run = |fine: u32| self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize;
         let mut cell_keys = Vec::new();
         let mut cell_starts = Vec::new();
-        let mut original = Vec::with_capacity(points);
-        let mut columns = [0, 1, 2].map(|_| Vec::with_capacity(points + LANES));
+        let mut moved = 0;
         for &(key, fine) in &order {
             if cell_keys.last() != Some(&key) {
                 cell_keys.push(key);
-                cell_starts.push(original.len() as u32);
+                cell_starts.push(moved as u32);
             }
-            let run = self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize;
-            original.extend_from_slice(&self.original[run.clone()]);
-            for (column, fine_column) in columns.iter_mut().zip(&self.coordinates) {
-                column.extend_from_slice(&fine_column[run.clone()]);
-            }
+            moved += run(fine).len();
         }
         cell_starts.push(points as u32);
+        // The points move in parallel, a part of consecutive fine cells each.
+        let parts: Vec<&[(u64, u32)]> = order.chunks(CELLS_PER_PART).collect();
+        let mut lens: Vec<usize> = parts
+            .iter()
+            .map(|part| part.iter().map(|&(_, fine)| run(fine).len()).sum())
+            .collect();
+        let original = fill::fill_pieces(&lens, |part, piece| {
+            for &(_, fine) in parts[part] {
+                piece.extend_from_slice(&self.original[run(fine)]);
+            }
+        });
+        lens.push(LANES);
+        let column = |axis: usize| {
+            fill::fill_pieces(&lens, |part, piece| match parts.get(part) {
+                Some(cells) => {
+                    for &(_, fine) in *cells {
+                        piece.extend_from_slice(&self.coordinates[axis][run(fine)]);
+                    }
+                }
+                None => piece.extend_from_slice(&[f32::INFINITY; LANES]),
+            })
+        };
+        let columns = [column(0), column(1), column(2)];
         NeighborGrid {
             low: self.low,
             cell_size: self.cell_size * factor as f64,
             dims,
             cell_keys,
             cell_starts,
-            coordinates: columns.map(padded),
+            coordinates: columns,
             original,
         }
     }
