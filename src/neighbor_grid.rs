@@ -79,7 +79,9 @@ impl NeighborGrid {
         });
         parallel::sort_unstable_by_key(&mut order, |&pair| pair);
         let points = self.original.len();
-        let run = |fine: u32| self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize;
+        let run = |fine: u32| {
+            self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize
+        };
         let mut cell_keys = Vec::new();
         let mut cell_starts = Vec::new();
         let mut moved = 0;

@@ -138,9 +138,11 @@ impl PointCloud {
 /// The sum of `term` of every value: per work unit, then across units in
 /// order, so the same whatever the thread count.
 fn chunked_sum(values: &[f64], term: impl Fn(f64) -> f64 + Sync + Send) -> f64 {
-    parallel::map_chunks(values, |_, chunk| chunk.iter().map(|&value| term(value)).sum::<f64>())
-        .iter()
-        .sum()
+    parallel::map_chunks(values, |_, chunk| {
+        chunk.iter().map(|&value| term(value)).sum::<f64>()
+    })
+    .iter()
+    .sum()
 }
 
 /// The points whose mean distance is `<= limit` (kept) and the others, both

@@ -14,8 +14,8 @@ use crate::parallel;
 use crate::shards::{self, SHARDS, ShardOf, Shards, shard_of_words};
 use crate::simd::{self, Kernel};
 
-/// Bits of a voxel index per axis: a voxel key packs three, so a grid may
-/// span 2^32 (about 4.3e9) voxels along each axis, 2^96 in all (PCL's
+/// Bits of a voxel index per axis: a voxel is three `u32` indices, so a grid
+/// may span 2^32 (about 4.3e9) voxels along each axis, 2^96 in all (PCL's
 /// 32-bit grid holds 2^31 in all).
 const INDEX_BITS: u32 = 32;
 
