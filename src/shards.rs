@@ -86,6 +86,9 @@ impl<R: Copy + Send + Sync> Shards<R> {
         let units = parallel::map_chunks(items, |chunk_index, chunk| {
             let start = chunk_index * parallel::CHUNK_LEN;
             let shards = simd::dispatch(ChunkShards { shard_of, chunk });
+            // Shard `s` is counted at `starts[s + 2]` (skipped items at the
+            // very end), so that after the running sum `starts[s + 1]` is
+            // where shard `s` begins.
             let mut starts = vec![0; SHARDS + 3];
             for &shard in &shards {
                 starts[usize::from(shard) + 2] += 1;
@@ -93,8 +96,8 @@ impl<R: Copy + Send + Sync> Shards<R> {
             for shard in 2..SHARDS + 2 {
                 starts[shard] += starts[shard - 1];
             }
-            // `starts[s + 1]` is now where shard `s` begins; it moves up to
-            // where the shard ends as the records go in.
+            // `starts[s + 1]` moves up to where shard `s` ends as its
+            // records go in, which is where shard `s + 1` begins.
             let taken = starts[SHARDS + 1];
             let Some(first) = shards.iter().position(|&shard| shard != SKIPPED) else {
                 return Unit {
