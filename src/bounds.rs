@@ -3,7 +3,7 @@
 
 use nalgebra::Point3;
 
-use crate::cloud::{first_non_finite, is_non_finite};
+use crate::cloud::{first_non_finite, is_finite, is_non_finite};
 use crate::error::Result;
 use crate::parallel;
 use crate::simd::{self, Kernel};
@@ -21,7 +21,7 @@ pub(crate) fn bounding_box(positions: &[Point3<f32>]) -> Result<([f64; 3], [f64;
     let boxes = parallel::map_chunks(positions, |chunk_index, chunk| {
         let coordinates: &[f32] = bytemuck::cast_slice(chunk);
         simd::dispatch(ChunkBounds { coordinates }).ok_or_else(|| {
-            let offset = chunk.iter().position(|point| !crate::cloud::is_finite(point));
+            let offset = chunk.iter().position(|point| !is_finite(point));
             chunk_index * parallel::CHUNK_LEN + offset.expect("a chunk reported a non-finite coordinate")
         })
     });

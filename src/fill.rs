@@ -89,6 +89,12 @@ where
     out
 }
 
+/// The `parts` one after another in a new vector, copied in parallel.
+pub(crate) fn concat<T: Copy + Send + Sync>(parts: &[&[T]]) -> Vec<T> {
+    let lens: Vec<usize> = parts.iter().map(|part| part.len()).collect();
+    fill_pieces(&lens, |part, piece| piece.extend_from_slice(parts[part]))
+}
+
 /// Uninitialised slots of a vector being filled by [`fill_pieces`], written
 /// in order from the start.
 pub(crate) struct Piece<'a, T> {
@@ -256,6 +262,12 @@ mod tests {
         });
         let expected: Vec<usize> = lens.iter().enumerate().flat_map(|(i, &n)| vec![i; n]).collect();
         assert_eq!(joined, expected);
+    }
+
+    #[test]
+    fn parts_are_concatenated_in_order() {
+        let parts: [&[u32]; 4] = [&[1, 2], &[], &[3], &[4, 5, 6]];
+        assert_eq!(concat(&parts), vec![1, 2, 3, 4, 5, 6]);
     }
 
     #[test]

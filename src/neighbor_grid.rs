@@ -154,21 +154,13 @@ fn occupied_cells(sorted: &[(u64, u32)]) -> (Vec<u64>, Vec<u32>) {
         (start..start + chunk.len())
             .filter(|&position| position == 0 || cell_of(position) != cell_of(position - 1))
             .map(|position| (cell_of(position), position as u32))
-            .collect::<Vec<_>>()
+            .unzip::<_, _, Vec<u64>, Vec<u32>>()
     });
-    let lens: Vec<usize> = per_unit.iter().map(Vec::len).collect();
-    let cell_keys = fill::fill_pieces(&lens, |unit, piece| {
-        for &(cell, _) in &per_unit[unit] {
-            piece.extend_from_slice(&[cell]);
-        }
-    });
-    let mut cell_starts = fill::fill_pieces(&lens, |unit, piece| {
-        for &(_, start) in &per_unit[unit] {
-            piece.extend_from_slice(&[start]);
-        }
-    });
+    let keys: Vec<&[u64]> = per_unit.iter().map(|(keys, _)| keys.as_slice()).collect();
+    let starts: Vec<&[u32]> = per_unit.iter().map(|(_, starts)| starts.as_slice()).collect();
+    let mut cell_starts = fill::concat(&starts);
     cell_starts.push(sorted.len() as u32);
-    (cell_keys, cell_starts)
+    (fill::concat(&keys), cell_starts)
 }
 
 /// `column` followed by the [`LANES`] infinities the search reads past a run.

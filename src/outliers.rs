@@ -114,7 +114,8 @@ impl PointCloud {
         let n = mean_distances.len() as f64;
         let mean = chunked_sum(&mean_distances, |d| d) / n;
         let variance = chunked_sum(&mean_distances, |d| (d - mean) * (d - mean)) / (n - 1.0);
-        Ok(split_at_limit(&mean_distances, mean + ratio * variance.sqrt()))
+        let kept = within_limit(&mean_distances, mean + ratio * variance.sqrt());
+        Ok(Partition::from_kept(kept, self.len()))
     }
 
     /// The points statistical outlier removal keeps, in input order with all
@@ -145,33 +146,17 @@ fn chunked_sum(values: &[f64], term: impl Fn(f64) -> f64 + Sync + Send) -> f64 {
     .sum()
 }
 
-/// The points whose mean distance is `<= limit` (kept) and the others, both
-/// sorted, found per work unit and joined in order.
-fn split_at_limit(mean_distances: &[f64], limit: f64) -> Partition {
-    let sides = parallel::map_chunks(mean_distances, |chunk_index, chunk| {
+/// The sorted indices of the points whose mean distance is `<= limit`,
+/// found per work unit and joined in order.
+fn within_limit(mean_distances: &[f64], limit: f64) -> Vec<usize> {
+    let per_unit = parallel::map_chunks(mean_distances, |chunk_index, chunk| {
         let start = chunk_index * parallel::CHUNK_LEN;
-        let (mut kept, mut removed) = (Vec::new(), Vec::new());
-        for (offset, &distance) in chunk.iter().enumerate() {
-            if distance <= limit {
-                kept.push(start + offset);
-            } else {
-                removed.push(start + offset);
-            }
-        }
-        (kept, removed)
+        (start..start + chunk.len())
+            .filter(|&index| mean_distances[index] <= limit)
+            .collect::<Vec<usize>>()
     });
-    let kept: Vec<&[usize]> = sides.iter().map(|(kept, _)| kept.as_slice()).collect();
-    let removed: Vec<&[usize]> = sides.iter().map(|(_, removed)| removed.as_slice()).collect();
-    Partition {
-        kept: joined(&kept),
-        removed: joined(&removed),
-    }
-}
-
-/// The `parts` one after another, copied in parallel.
-fn joined(parts: &[&[usize]]) -> Vec<usize> {
-    let lens: Vec<usize> = parts.iter().map(|part| part.len()).collect();
-    fill::fill_pieces(&lens, |part, piece| piece.extend_from_slice(parts[part]))
+    let parts: Vec<&[usize]> = per_unit.iter().map(Vec::as_slice).collect();
+    fill::concat(&parts)
 }
 
 /// Every point's mean distance to its `k` nearest other points, in f64,

@@ -1,7 +1,11 @@
 //! [`Partition`]: a filter's kept and removed indices, and the two clouds they make.
 
+use std::ops::Range;
+
 use crate::cloud::PointCloud;
 use crate::error::Result;
+use crate::fill;
+use crate::parallel;
 
 /// The kept and removed points of a filter, as sorted indices into its input.
 ///
@@ -26,7 +30,8 @@ pub struct Partition {
 
 impl Partition {
     /// The partition of `0..len` whose kept side is the sorted `kept`, without
-    /// evaluating any filter again.
+    /// evaluating any filter again: the removed side is found per work unit
+    /// of `0..len`, in parallel, and joined in order.
     ///
     /// ```
     /// let split = vitreous::Partition::from_kept(vec![1, 3], 5);
@@ -34,15 +39,24 @@ impl Partition {
     /// ```
     #[must_use]
     pub fn from_kept(kept: Vec<usize>, len: usize) -> Self {
-        let mut removed = Vec::with_capacity(len.saturating_sub(kept.len()));
-        let mut next = kept.iter().copied().peekable();
-        for index in 0..len {
-            if next.peek() == Some(&index) {
-                next.next();
-            } else {
-                removed.push(index);
-            }
-        }
+        let units: Vec<Range<usize>> = (0..len)
+            .step_by(parallel::CHUNK_LEN)
+            .map(|start| start..(start + parallel::CHUNK_LEN).min(len))
+            .collect();
+        let removed_per_unit = parallel::map_parts(units, |_, unit| {
+            let first_kept = kept.partition_point(|&index| index < unit.start);
+            let mut next = kept[first_kept..].iter().copied().peekable();
+            unit.filter(|&index| {
+                let is_kept = next.peek() == Some(&index);
+                if is_kept {
+                    next.next();
+                }
+                !is_kept
+            })
+            .collect::<Vec<usize>>()
+        });
+        let parts: Vec<&[usize]> = removed_per_unit.iter().map(Vec::as_slice).collect();
+        let removed = fill::concat(&parts);
         Partition { kept, removed }
     }
 }
@@ -64,5 +78,25 @@ impl PointCloud {
     /// ```
     pub fn partition(&self, partition: &Partition) -> Result<(PointCloud, PointCloud)> {
         Ok((self.select(&partition.kept)?, self.select(&partition.removed)?))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn removed_indices_are_the_complement_across_work_units() {
+        let len = parallel::CHUNK_LEN * 2 + 77;
+        let kept: Vec<usize> = (0..len)
+            .filter(|index| index % 3 == 0 || index % 7 == 1)
+            .collect();
+        let split = Partition::from_kept(kept.clone(), len);
+        let expected: Vec<usize> = (0..len)
+            .filter(|index| !(index % 3 == 0 || index % 7 == 1))
+            .collect();
+        assert_eq!(split.removed, expected);
+        assert_eq!(split.kept, kept);
+        assert!(Partition::from_kept(Vec::new(), 0).removed.is_empty());
     }
 }
