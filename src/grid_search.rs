@@ -24,16 +24,36 @@ const QUERIES_PER_TASK: usize = 4096;
 /// and of the f32 distances.
 const FACE_MARGIN: f64 = 1e-5;
 
+/// The queries a search leaves pending, each list in order.
+pub(crate) struct Pending {
+    /// Those whose block held more than `k` points: a wider block usually
+    /// answers them.
+    pub(crate) crowded: Vec<u32>,
+    /// Those whose block held `k` points or fewer (isolated points), not
+    /// measured at all.
+    pub(crate) isolated: Vec<u32>,
+}
+
+impl Pending {
+    /// Both lists in one, in order.
+    pub(crate) fn into_all(self) -> Vec<u32> {
+        let mut all = self.crowded;
+        all.extend(self.isolated);
+        all.sort_unstable();
+        all
+    }
+}
+
 /// Searches `radius` cells around the cells of `queries` (positions in cell
 /// order, ascending) for each one's `k` nearest other points, records the
-/// means it finds in `means` and returns the positions still pending, in order.
+/// means it finds in `means` and returns the positions still pending.
 pub(crate) fn search(
     grid: &NeighborGrid,
     queries: &[u32],
     k: usize,
     radius: u64,
     means: &MeanSlots,
-) -> Vec<u32> {
+) -> Pending {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let pending = parallel::map_parts(tasks, |_, queries| {
         dispatch(SearchTask {
@@ -44,7 +64,11 @@ pub(crate) fn search(
             means,
         })
     });
-    pending.into_iter().flatten().collect()
+    let (crowded, isolated): (Vec<_>, Vec<_>) = pending.into_iter().unzip();
+    Pending {
+        crowded: crowded.into_iter().flatten().collect(),
+        isolated: isolated.into_iter().flatten().collect(),
+    }
 }
 
 /// The search for a run of queries.
@@ -63,10 +87,11 @@ struct Scratch<'a> {
 }
 
 impl Kernel for SearchTask<'_> {
-    type Output = Vec<u32>;
+    /// The crowded and the isolated pending queries.
+    type Output = (Vec<u32>, Vec<u32>);
 
     #[inline(always)]
-    fn run(self) -> Vec<u32> {
+    fn run(self) -> (Vec<u32>, Vec<u32>) {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
@@ -74,7 +99,7 @@ impl Kernel for SearchTask<'_> {
             candidates: Candidates::new(grid.columns()),
             selection: Selection::default(),
         };
-        let mut pending = Vec::new();
+        let (mut crowded, mut isolated) = (Vec::new(), Vec::new());
         let mut reach = None;
         let mut cell = None::<usize>;
         let mut faces = [(0.0, 0.0); 3];
@@ -86,16 +111,20 @@ impl Kernel for SearchTask<'_> {
                 gather_block(grid, coordinates, self.radius, &mut cursors, &mut scratch);
                 faces = block_faces(grid, coordinates, self.radius);
             }
+            if scratch.candidates.len() <= self.k {
+                isolated.push(position);
+                continue;
+            }
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
             match mean_distance(query, &faces, reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
                     self.means.set(grid.original()[position as usize], mean);
                     reach = Some(farthest);
                 }
-                None => pending.push(position),
+                None => crowded.push(position),
             }
         }
-        pending
+        (crowded, isolated)
     }
 }
 

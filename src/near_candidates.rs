@@ -33,6 +33,11 @@ impl<'a> Candidates<'a> {
         self.count = 0;
     }
 
+    /// How many candidates there are.
+    pub(crate) fn len(&self) -> usize {
+        self.count
+    }
+
     /// Adds the candidates at these positions of the columns (before the
     /// padding).
     pub(crate) fn add(&mut self, run: Range<usize>) {

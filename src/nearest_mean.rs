@@ -3,11 +3,12 @@
 //!
 //! The candidates within a guessed reach are packed first (see
 //! [`Candidates::within`]); they are counted against eight thresholds up to
-//! that reach at once, the lowest holding k + 1 of them is kept, the few extra values
-//! below it are dropped from the top, and the roots of the rest are summed
-//! in fixed point, exactly, so the mean does not depend on the order the
-//! candidates came in. Sorting a few dozen values per point took longer
-//! than measuring all the distances.
+//! that reach at once. With the lowest threshold holding k + 1 of them and
+//! the one below it fewer, every value below the lower one is among the
+//! k + 1 nearest and only the few between the two are selected from. The
+//! roots are summed in fixed point, exactly, so the mean does not depend on
+//! the order the candidates came in. Sorting a few dozen values per point
+//! took longer than measuring all the distances.
 
 use crate::near_candidates::Candidates;
 use crate::wide::Wide;
@@ -15,8 +16,8 @@ use crate::wide::Wide;
 /// The thresholds tried at once, as multiples of a guessed squared reach.
 const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];
 
-/// Extra values below the lowest threshold that are dropped one by one;
-/// more than this makes the guess shrink.
+/// Extra values below the lowest threshold beyond which the guess shrinks
+/// rather than selecting among them all.
 const MAX_EXCESS: usize = 6;
 
 /// Rounds of guessing before a full selection.
@@ -26,6 +27,7 @@ const MAX_ROUNDS: usize = 8;
 #[derive(Default)]
 pub(crate) struct Selection {
     near: Vec<f32>,
+    edge: Vec<f32>,
 }
 
 /// The mean root of the `k + 1` smallest squared distances from `query` to
@@ -58,28 +60,40 @@ pub(crate) fn nearest_mean(
     if len < wanted {
         return None;
     }
+    let wide = candidates.wide();
     for _ in 0..MAX_ROUNDS {
         let thresholds = RUNGS.map(|factor| (base * factor).min(cut));
-        let counts = candidates.wide().counts_within(&buffer[..len], &thresholds);
+        let counts = wide.counts_within(buffer, len, &thresholds);
         match counts.iter().position(|&count| count >= wanted) {
             Some(0) if counts[0] > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
-            Some(rung) => {
-                len = candidates.wide().retain_within(buffer, len, thresholds[rung]);
+            Some(0) => {
+                len = wide.retain_within(buffer, len, thresholds[0]);
                 break;
+            }
+            Some(rung) => {
+                let rungs = (thresholds[rung - 1], thresholds[rung]);
+                let (low, between) = wide.split_within(buffer, len, rungs, &mut selection.edge);
+                // All `low` values are among the k + 1 nearest (fewer than
+                // k + 1 reach the lower rung); the rest are the smallest of
+                // the few between the rungs.
+                let picked = wanted - low;
+                let edge = &mut selection.edge[..between];
+                edge.select_nth_unstable_by(picked - 1, f32::total_cmp);
+                let largest = edge[picked - 1];
+                return Some(mean_of_roots(
+                    wide,
+                    [&buffer[..], &selection.edge[..]],
+                    [low, picked],
+                    largest,
+                    k,
+                ));
             }
             None => break,
         }
     }
-    if len - wanted > MAX_EXCESS {
-        buffer[..len].select_nth_unstable_by(k, f32::total_cmp);
-        len = wanted;
-    }
-    while len > wanted {
-        let largest = largest_position(&buffer[..len]);
-        buffer.swap(largest, len - 1);
-        len -= 1;
-    }
-    Some(mean_and_reach(candidates.wide(), &buffer[..wanted], k))
+    buffer[..len].select_nth_unstable_by(k, f32::total_cmp);
+    let largest = buffer[k];
+    Some(mean_of_roots(wide, [&buffer[..], &[]], [wanted, 0], largest, k))
 }
 
 /// The mean square root of `squared` over `k`: the mean distance when
@@ -89,37 +103,23 @@ pub(crate) fn nearest_mean(
 /// an f64 sum.
 #[inline(always)]
 pub(crate) fn mean_root(wide: Wide, squared: &[f32], k: usize) -> f64 {
-    mean_and_reach(wide, squared, k).0
+    let largest = f32::from_bits(squared.iter().map(|value| value.to_bits()).max().unwrap_or(0));
+    mean_of_roots(wide, [squared, &[]], [squared.len(), 0], largest, k).0
 }
 
-/// [`mean_root`], with the largest of `squared`.
+/// [`mean_root`] of the first `lens[0]` of `parts[0]` and the first
+/// `lens[1]` of `parts[1]` together, whose largest is `largest`; with
+/// `largest`, the squared reach.
 #[inline(always)]
-fn mean_and_reach(wide: Wide, squared: &[f32], k: usize) -> (f64, f32) {
-    let largest = largest(squared);
+fn mean_of_roots(wide: Wide, parts: [&[f32]; 2], lens: [usize; 2], largest: f32, k: usize) -> (f64, f32) {
     if largest == 0.0 {
         return (0.0, 0.0);
     }
     let largest_root = f64::from(largest).sqrt();
     let exponent = ((largest_root.to_bits() >> 52) & 0x7ff) as i64 - 1022;
-    let headroom = 63 - i64::from(usize::BITS - squared.len().leading_zeros());
+    let headroom = 63 - i64::from(usize::BITS - (lens[0] + lens[1]).leading_zeros());
     let scale = f64::from_bits(((1023 + headroom - exponent) as u64) << 52);
-    let sum = wide.sum_scaled_roots(squared, scale);
+    let sum =
+        wide.sum_scaled_roots(parts[0], lens[0], scale) + wide.sum_scaled_roots(parts[1], lens[1], scale);
     (sum as f64 / scale / k as f64, largest)
-}
-
-/// The largest of `values` (non-negative; 0 when empty), compared as bits,
-/// which order like the values and compare without branches.
-#[inline(always)]
-fn largest(values: &[f32]) -> f32 {
-    f32::from_bits(values.iter().map(|value| value.to_bits()).max().unwrap_or(0))
-}
-
-/// The position of a largest value of `values` (not empty).
-#[inline(always)]
-fn largest_position(values: &[f32]) -> usize {
-    let largest = largest(values).to_bits();
-    values
-        .iter()
-        .position(|value| value.to_bits() == largest)
-        .expect("a largest value")
 }

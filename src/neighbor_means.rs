@@ -2,9 +2,9 @@
 //!
 //! A grid with cells of about twice the typical k-th neighbour distance
 //! answers nearly every point from the 3 x 3 x 3 cells around it, then from
-//! 5 x 5 x 5; a second, coarser grid of whole cells sized for the points
-//! still pending (isolated ones) answers those, widening its search while
-//! few remain; a `kiddo` k-d tree answers whatever is left (clouds of very
+//! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; a second,
+//! coarser grid of whole cells sized for the points still pending (isolated
+//! ones) answers those, widening its search while few remain; a `kiddo` k-d tree answers whatever is left (clouds of very
 //! uneven density). Every path measures the same f32 distances and sums them
 //! the same way ([`nearest_mean::mean_root`]), so a point's mean does not
 //! depend on which path found it, and none depends on the thread count.
@@ -51,8 +51,9 @@ pub(crate) fn mean_neighbor_distances(
     let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
-    let pending = search(&fine, &everything, k, 1, &means);
-    let pending = search(&fine, &pending, k, 2, &means);
+    let first = search(&fine, &everything, k, 1, &means);
+    let mut pending = search(&fine, &first.crowded, k, 2, &means).into_all();
+    pending.extend(first.isolated);
     let pending = original_indices(&fine, &pending);
     if pending.is_empty() {
         return Ok(means.into_means());
@@ -69,7 +70,7 @@ pub(crate) fn mean_neighbor_distances(
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
     while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
-        queries = search(&coarse, &queries, k, radius, &means);
+        queries = search(&coarse, &queries, k, radius, &means).into_all();
         if radius >= widest {
             break;
         }

@@ -99,22 +99,75 @@ impl Wide {
         kept
     }
 
-    /// How many of `values` are `<= thresholds[i]`, for each `i`.
+    /// Moves the first `len` values of `values` that are `<= lower` to its
+    /// front and appends those above `lower` and `<= upper` to the front of
+    /// `edge`, both in order; returns how many of each. `values` goes on at
+    /// least [`LANES`] past `len`.
     #[inline(always)]
-    pub(crate) fn counts_within<const N: usize>(self, values: &[f32], thresholds: &[f32; N]) -> [usize; N] {
+    pub(crate) fn split_within(
+        self,
+        values: &mut [f32],
+        len: usize,
+        (lower, upper): (f32, f32),
+        edge: &mut Vec<f32>,
+    ) -> (usize, usize) {
+        if edge.len() < len + LANES {
+            edge.resize(len + LANES, 0.0);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx512) = self.avx512 {
+            use std::arch::x86_64::__m512;
+            let (low_limit, high_limit) = (avx512.splat_f32x16(lower), avx512.splat_f32x16(upper));
+            let (mut low, mut between) = (0, 0);
+            for at in (0..len).step_by(LANES) {
+                let lanes: [f32; LANES] = values[at..at + LANES].try_into().expect("slack past len");
+                let block = pulp::cast(lanes);
+                let in_range = u16::MAX >> (LANES - (len - at).min(LANES));
+                let below = avx512.cmp_le_f32x16(block, low_limit).0 & in_range;
+                let above = avx512.cmp_le_f32x16(block, high_limit).0 & in_range & !below;
+                let packed: __m512 = avx512.avx512f._mm512_maskz_compress_ps(below, pulp::cast(block));
+                values[low..low + LANES].copy_from_slice(&pulp::cast::<_, [f32; LANES]>(packed));
+                let packed: __m512 = avx512.avx512f._mm512_maskz_compress_ps(above, pulp::cast(block));
+                edge[between..between + LANES].copy_from_slice(&pulp::cast::<_, [f32; LANES]>(packed));
+                low += below.count_ones() as usize;
+                between += above.count_ones() as usize;
+            }
+            return (low, between);
+        }
+        let (mut low, mut between) = (0, 0);
+        for position in 0..len {
+            let value = values[position];
+            values[low] = value;
+            edge[between] = value;
+            low += usize::from(value <= lower);
+            between += usize::from(value > lower && value <= upper);
+        }
+        (low, between)
+    }
+
+    /// How many of the first `len` of `values` are `<= thresholds[i]`, for
+    /// each `i`. Fastest when `values` goes on [`LANES`] past `len`.
+    #[inline(always)]
+    pub(crate) fn counts_within<const N: usize>(
+        self,
+        values: &[f32],
+        len: usize,
+        thresholds: &[f32; N],
+    ) -> [usize; N] {
         let mut counts = [0; N];
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
             let limits = thresholds.map(|threshold| avx512.splat_f32x16(threshold));
-            for block in blocks::<LANES>(values, f32::NAN) {
-                let block = pulp::cast(block);
+            for at in (0..len).step_by(LANES) {
+                let block = pulp::cast(lanes_at::<LANES>(values, at));
+                let in_range = u16::MAX >> (LANES - (len - at).min(LANES));
                 for (count, &limit) in counts.iter_mut().zip(&limits) {
-                    *count += avx512.cmp_le_f32x16(block, limit).0.count_ones() as usize;
+                    *count += (avx512.cmp_le_f32x16(block, limit).0 & in_range).count_ones() as usize;
                 }
             }
             return counts;
         }
-        for &value in values {
+        for &value in &values[..len] {
             for (count, &threshold) in counts.iter_mut().zip(thresholds) {
                 *count += usize::from(value <= threshold);
             }
@@ -122,19 +175,26 @@ impl Wide {
         counts
     }
 
-    /// The sum of `(sqrt(value as f64) * scale) as u64` over `values`
-    /// (each term below 2^63, their sum too).
+    /// The sum of `(sqrt(value as f64) * scale) as u64` over the first `len`
+    /// of `values` (each term below 2^63, their sum too). Fastest when
+    /// `values` goes on [`LANES`] past `len`.
     #[inline(always)]
-    pub(crate) fn sum_scaled_roots(self, values: &[f32], scale: f64) -> u64 {
+    pub(crate) fn sum_scaled_roots(self, values: &[f32], len: usize, scale: f64) -> u64 {
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
             use pulp::{f32x8, f64x8, u64x8};
             let scale = avx512.splat_f64x8(scale);
             let mut sums = [0u64; WIDE_LANES];
-            for block in blocks::<WIDE_LANES>(values, 0.0) {
+            for at in (0..len).step_by(WIDE_LANES) {
+                let block = lanes_at::<WIDE_LANES>(values, at);
+                let in_range = u8::MAX >> (WIDE_LANES - (len - at).min(WIDE_LANES));
                 let wide: f64x8 = avx512.convert_f32x8_to_f64x8(pulp::cast::<_, f32x8>(block));
                 let scaled = avx512.mul_f64x8(avx512.sqrt_f64x8(wide), scale);
-                let terms: u64x8 = pulp::cast(avx512.avx512dq._mm512_cvttpd_epu64(pulp::cast(scaled)));
+                let terms: u64x8 = pulp::cast(
+                    avx512
+                        .avx512dq
+                        ._mm512_maskz_cvttpd_epu64(in_range, pulp::cast(scaled)),
+                );
                 let terms: [u64; WIDE_LANES] = pulp::cast(terms);
                 for (sum, term) in sums.iter_mut().zip(terms) {
                     *sum += term;
@@ -142,25 +202,24 @@ impl Wide {
             }
             return sums.iter().sum();
         }
-        values
+        values[..len]
             .iter()
             .map(|&value| (f64::from(value).sqrt() * scale) as u64)
             .sum()
     }
 }
 
-/// `values` in blocks of `N`, the last one filled up with `pad`.
+/// The `N` values of `values` from `at` (`< values.len()`): read in place
+/// where `values` goes on that far, else copied and filled up with zeros.
 #[inline(always)]
-fn blocks<const N: usize>(values: &[f32], pad: f32) -> impl Iterator<Item = [f32; N]> + '_ {
-    let full = values.chunks_exact(N);
-    let tail = full.remainder();
-    let last = (!tail.is_empty()).then(|| {
-        let mut block = [pad; N];
-        block[..tail.len()].copy_from_slice(tail);
-        block
-    });
-    full.map(|block| <[f32; N]>::try_from(block).expect("a full block"))
-        .chain(last)
+fn lanes_at<const N: usize>(values: &[f32], at: usize) -> [f32; N] {
+    if let Some(lanes) = values.get(at..at + N) {
+        return lanes.try_into().expect("N values");
+    }
+    let tail = &values[at..];
+    let mut lanes = [0.0; N];
+    lanes[..tail.len()].copy_from_slice(tail);
+    lanes
 }
 
 /// [`Wide::within`] sixteen at a time: measures, compares and packs the
@@ -243,13 +302,24 @@ mod tests {
             prop_assert_eq!(bits(&near_vector[..kept_vector]), bits(&near_scalar[..kept_scalar]));
             let len = xs.len() - 3;
             let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
-            prop_assert_eq!(vector.counts_within(&xs[..len], &thresholds), scalar.counts_within(&xs[..len], &thresholds));
+            for values in [&xs[..], &xs[..len]] {
+                prop_assert_eq!(vector.counts_within(values, len, &thresholds), scalar.counts_within(values, len, &thresholds));
+            }
             let (mut kept_vector, mut kept_scalar) = (xs.clone(), xs.clone());
             let kept = vector.retain_within(&mut kept_vector, len, threshold / 200.0);
             prop_assert_eq!(kept, scalar.retain_within(&mut kept_scalar, len, threshold / 200.0));
             prop_assert_eq!(bits(&kept_vector[..kept]), bits(&kept_scalar[..kept]));
-            let positive: Vec<f32> = xs[..len].iter().map(|x| x.abs()).collect();
-            prop_assert_eq!(vector.sum_scaled_roots(&positive, scale), scalar.sum_scaled_roots(&positive, scale));
+            let rungs = (threshold / 400.0, threshold / 200.0);
+            let (mut split_vector, mut split_scalar) = (xs.clone(), xs.clone());
+            let (mut edge_vector, mut edge_scalar) = (Vec::new(), Vec::new());
+            let counts = vector.split_within(&mut split_vector, len, rungs, &mut edge_vector);
+            prop_assert_eq!(counts, scalar.split_within(&mut split_scalar, len, rungs, &mut edge_scalar));
+            prop_assert_eq!(bits(&split_vector[..counts.0]), bits(&split_scalar[..counts.0]));
+            prop_assert_eq!(bits(&edge_vector[..counts.1]), bits(&edge_scalar[..counts.1]));
+            let positive: Vec<f32> = xs.iter().map(|x| x.abs()).collect();
+            for values in [&positive[..], &positive[..len]] {
+                prop_assert_eq!(vector.sum_scaled_roots(values, len, scale), scalar.sum_scaled_roots(values, len, scale));
+            }
         }
     }
 }
