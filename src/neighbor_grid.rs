@@ -47,10 +47,19 @@ impl NeighborGrid {
             .max(f64::MIN_POSITIVE);
         let dims = [0, 1, 2].map(|axis| ((high[axis] - low[axis]) / cell_size) as u64 + 1);
         let indexer = CellIndexer::new(low, cell_size, dims);
-        let sorted = sort_by_cell(points, &indexer);
-        let (cell_keys, cell_starts) = occupied_cells(&sorted);
-        let original: Vec<u32> = parallel::map_collect(&sorted, |&(_, index)| index);
-        drop(sorted);
+        let (cell_keys, cell_starts, original) = match sort_by_cell(points, &indexer) {
+            SortedByCell::Packed { packed, index_bits } => {
+                let index_mask = (1u64 << index_bits) - 1;
+                cells_and_indices(
+                    &packed,
+                    |&packed| packed >> index_bits >> SUB_CELL_BITS,
+                    |&packed| (packed & index_mask) as u32,
+                )
+            }
+            SortedByCell::Pairs(pairs) => {
+                cells_and_indices(&pairs, |&(key, _)| key >> SUB_CELL_BITS, |&(_, index)| index)
+            }
+        };
         // One gather of whole points (a cache miss each), then three
         // sequential passes, rather than three gathers.
         let gathered: Vec<[f32; 3]> = parallel::map_collect(&original, |&index| points[index as usize]);
@@ -144,23 +153,28 @@ impl NeighborGrid {
     }
 }
 
-/// The distinct cells of points sorted by key, and where each starts, then
-/// the point count: found per work unit (a cell starts where the key's cell
-/// differs from the point before) and joined in order.
-fn occupied_cells(sorted: &[(u64, u32)]) -> (Vec<u64>, Vec<u32>) {
-    let cell_of = |position: usize| sorted[position].0 >> SUB_CELL_BITS;
+/// The distinct cells of points `sorted` by cell (`cell_of` each), where
+/// each starts (then the point count), and the input index of each point
+/// (`index_of` each). Cell starts are found per work unit (a cell starts
+/// where the cell differs from the point before) and joined in order.
+fn cells_and_indices<T: Sync>(
+    sorted: &[T],
+    cell_of: impl Fn(&T) -> u64 + Sync + Send,
+    index_of: impl Fn(&T) -> u32 + Sync + Send,
+) -> (Vec<u64>, Vec<u32>, Vec<u32>) {
     let per_unit = parallel::map_chunks(sorted, |chunk_index, chunk| {
         let start = chunk_index * parallel::CHUNK_LEN;
         (start..start + chunk.len())
-            .filter(|&position| position == 0 || cell_of(position) != cell_of(position - 1))
-            .map(|position| (cell_of(position), position as u32))
+            .filter(|&position| position == 0 || cell_of(&sorted[position]) != cell_of(&sorted[position - 1]))
+            .map(|position| (cell_of(&sorted[position]), position as u32))
             .unzip::<_, _, Vec<u64>, Vec<u32>>()
     });
     let keys: Vec<&[u64]> = per_unit.iter().map(|(keys, _)| keys.as_slice()).collect();
     let starts: Vec<&[u32]> = per_unit.iter().map(|(_, starts)| starts.as_slice()).collect();
     let mut cell_starts = fill::concat(&starts);
     cell_starts.push(sorted.len() as u32);
-    (fill::concat(&keys), cell_starts)
+    let original = parallel::map_collect(sorted, index_of);
+    (fill::concat(&keys), cell_starts, original)
 }
 
 /// `column` followed by the [`LANES`] infinities the search reads past a run.
@@ -169,31 +183,45 @@ fn padded(mut column: Vec<f32>) -> Vec<f32> {
     column
 }
 
-/// `(sorting key, input index)` of every point, in cell order. A grid with
+/// Points in cell order: each one's sorting key (its cell's key, then its
+/// sub-cell) and input index.
+enum SortedByCell {
+    /// Key above index in one `u64`, the index in the low `index_bits`.
+    Packed { packed: Vec<u64>, index_bits: u32 },
+    /// `(key, index)` pairs.
+    Pairs(Vec<(u64, u32)>),
+}
+
+/// Every point's sorting key and input index, in cell order. A grid with
 /// no more cells than points is sorted by counting (points of a cell in
-/// input order, sub-cells ignored); otherwise the pair is sorted as one
-/// `u64` (key above index) where both fit, which sorts twice as fast as the
-/// pairs.
-fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> Vec<(u64, u32)> {
+/// input order, sub-cells ignored); otherwise key and index are packed into
+/// one `u64` (key above index) where both fit, in place of the keys, which
+/// sorts twice as fast as pairs.
+fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> SortedByCell {
     let index_bits = usize::BITS - points.len().leading_zeros();
     let [nx, ny, nz] = indexer.dims;
     let cells = nx * ny * nz;
     let key_bits = u64::BITS - cells.leading_zeros() + SUB_CELL_BITS;
-    let keys = fill::map_into_fresh(points, indexer).expect("every point has a cell");
+    let mut keys = fill::map_into_fresh(points, indexer).expect("every point has a cell");
     if cells <= points.len() as u64 {
-        count_by_cell(&keys, cells as usize)
+        SortedByCell::Pairs(count_by_cell(&keys, cells as usize))
     } else if key_bits + index_bits <= u64::BITS {
-        let mut packed =
-            parallel::map_collect_enumerated(&keys, |index, &key| key << index_bits | index as u64);
-        parallel::sort_unstable_by_key(&mut packed, |&packed| packed);
-        let index_mask = (1u64 << index_bits) - 1;
-        parallel::map_collect(&packed, |&packed| {
-            (packed >> index_bits, (packed & index_mask) as u32)
-        })
+        parallel::map_chunks_mut(&mut keys, |chunk_index, chunk| {
+            let start = chunk_index * parallel::CHUNK_LEN;
+            for (index, key) in (start..).zip(chunk.iter_mut()) {
+                *key = *key << index_bits | index as u64;
+            }
+        });
+        parallel::sort_unstable_by_key(&mut keys, |&packed| packed);
+        SortedByCell::Packed {
+            packed: keys,
+            index_bits,
+        }
     } else {
         let mut pairs = parallel::map_collect_enumerated(&keys, |index, &key| (key, index as u32));
+        drop(keys);
         parallel::sort_unstable_by_key(&mut pairs, |&pair| pair);
-        pairs
+        SortedByCell::Pairs(pairs)
     }
 }
 
