@@ -56,13 +56,22 @@ pub(crate) fn search(
 ) -> Pending {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let pending = parallel::map_parts(tasks, |_, queries| {
-        dispatch(SearchTask {
+        let (found, crowded, isolated) = dispatch(SearchTask {
             grid,
             queries,
             k,
             radius,
-            means,
-        })
+        });
+        // Recorded after the search, in a loop of nothing else: stored
+        // during it, each mean's cache miss held up the search's own stores
+        // behind it (the 1M-point scene's first search took 346 ms on one
+        // thread that way, 294 ms this way).
+        for (&position, &mean) in queries.iter().zip(&found) {
+            if !mean.is_nan() {
+                means.set(grid.original()[position as usize], mean);
+            }
+        }
+        (crowded, isolated)
     });
     let (crowded, isolated): (Vec<_>, Vec<_>) = pending.into_iter().unzip();
     Pending {
@@ -77,7 +86,6 @@ struct SearchTask<'a> {
     queries: &'a [u32],
     k: usize,
     radius: u64,
-    means: &'a MeanSlots,
 }
 
 /// Reusable buffers of one task.
@@ -87,11 +95,12 @@ struct Scratch<'a> {
 }
 
 impl Kernel for SearchTask<'_> {
-    /// The crowded and the isolated pending queries.
-    type Output = (Vec<u32>, Vec<u32>);
+    /// Each query's mean (NaN while pending), the crowded and the isolated
+    /// pending queries.
+    type Output = (Vec<f64>, Vec<u32>, Vec<u32>);
 
     #[inline(always)]
-    fn run(self) -> (Vec<u32>, Vec<u32>) {
+    fn run(self) -> (Vec<f64>, Vec<u32>, Vec<u32>) {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
@@ -100,10 +109,11 @@ impl Kernel for SearchTask<'_> {
             selection: Selection::default(),
         };
         let (mut crowded, mut isolated) = (Vec::new(), Vec::new());
+        let mut found = vec![f64::NAN; self.queries.len()];
         let mut reach = None;
         let mut cell = None::<usize>;
         let mut faces = [(0.0, 0.0); 3];
-        for &position in self.queries {
+        for (&position, slot) in self.queries.iter().zip(&mut found) {
             let own = position_cell(grid, cell, position);
             if cell != Some(own) {
                 cell = Some(own);
@@ -118,13 +128,13 @@ impl Kernel for SearchTask<'_> {
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
             match mean_distance(query, &faces, reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
-                    self.means.set(grid.original()[position as usize], mean);
+                    *slot = mean;
                     reach = Some(farthest);
                 }
                 None => crowded.push(position),
             }
         }
-        (crowded, isolated)
+        (found, crowded, isolated)
     }
 }
 
@@ -212,6 +222,23 @@ fn block_faces(grid: &NeighborGrid, coordinates: [u64; 3], radius: u64) -> [(f64
     })
 }
 
+/// The distance from `query` to the nearest of the block's `faces`.
+#[inline(always)]
+fn inside_distance(query: [f32; 3], faces: &[(f64, f64); 3]) -> f64 {
+    (0..3)
+        .map(|axis| {
+            let at = f64::from(query[axis]);
+            (at - faces[axis].0).min(faces[axis].1 - at)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The f32 squared distances that are surely shorter than `distance`.
+#[inline(always)]
+fn squared_limit(distance: f64) -> f32 {
+    below_f32(distance * distance * (1.0 - FACE_MARGIN))
+}
+
 /// The mean distance of `query` to its `k` nearest other points among the
 /// gathered block, with the squared distance of the farthest of the k + 1
 /// nearest (itself included), or `None` when points outside the block might
@@ -224,13 +251,7 @@ fn mean_distance(
     k: usize,
     scratch: &mut Scratch,
 ) -> Option<(f64, f32)> {
-    let inside = (0..3)
-        .map(|axis| {
-            let at = f64::from(query[axis]);
-            (at - faces[axis].0).min(faces[axis].1 - at)
-        })
-        .fold(f64::INFINITY, f64::min);
-    let limit = below_f32(inside * inside * (1.0 - FACE_MARGIN));
+    let limit = squared_limit(inside_distance(query, faces));
     nearest_mean(
         &scratch.candidates,
         query,

@@ -1,7 +1,7 @@
-//! Every point's mean neighbour distance, written straight from the
-//! parallel searches: each point's slot is written by exactly one search,
+//! Every point's mean neighbour distance, written by the parallel search
+//! tasks as each finishes: each point's slot is written by exactly one task,
 //! so relaxed atomic stores (plain stores on x86-64) need no ordering, and
-//! no list of answers has to be scattered into place afterwards.
+//! no serial pass has to scatter the answers into place afterwards.
 
 use std::sync::atomic::{AtomicU64, Ordering};
 

@@ -63,14 +63,13 @@ pub(crate) fn nearest_mean(
     let wide = candidates.wide();
     for _ in 0..MAX_ROUNDS {
         let thresholds = RUNGS.map(|factor| (base * factor).min(cut));
-        let counts = wide.counts_within(buffer, len, &thresholds);
-        match counts.iter().position(|&count| count >= wanted) {
-            Some(0) if counts[0] > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
-            Some(0) => {
+        match lowest_rung(wide, &buffer[..], len, &thresholds, wanted) {
+            Some((0, count)) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
+            Some((0, _)) => {
                 len = wide.retain_within(buffer, len, thresholds[0]);
                 break;
             }
-            Some(rung) => {
+            Some((rung, _)) => {
                 let rungs = (thresholds[rung - 1], thresholds[rung]);
                 let (low, between) = wide.split_within(buffer, len, rungs, &mut selection.edge);
                 // All `low` values are among the k + 1 nearest (fewer than
@@ -94,6 +93,32 @@ pub(crate) fn nearest_mean(
     buffer[..len].select_nth_unstable_by(k, f32::total_cmp);
     let largest = buffer[k];
     Some(mean_of_roots(wide, [&buffer[..], &[]], [wanted, 0], largest, k))
+}
+
+/// The lowest of the ascending `thresholds` that at least `wanted` of the
+/// first `len` of `values` are `<= to`, with that count, by bisection: three
+/// or four counting passes rather than one per threshold.
+#[inline(always)]
+fn lowest_rung(
+    wide: Wide,
+    values: &[f32],
+    len: usize,
+    thresholds: &[f32; RUNGS.len()],
+    wanted: usize,
+) -> Option<(usize, usize)> {
+    let (mut low, mut high) = (0, thresholds.len());
+    let mut count_at_high = 0;
+    while low < high {
+        let middle = (low + high) / 2;
+        let [count] = wide.counts_within(values, len, &[thresholds[middle]]);
+        if count >= wanted {
+            high = middle;
+            count_at_high = count;
+        } else {
+            low = middle + 1;
+        }
+    }
+    (high < thresholds.len()).then_some((high, count_at_high))
 }
 
 /// The mean square root of `squared` over `k`: the mean distance when
