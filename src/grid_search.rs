@@ -178,6 +178,7 @@ fn gather_block(
             scratch.candidates.add(points);
         }
     }
+    scratch.candidates.seal();
 }
 
 /// The first position at or after `from` (the start when `None`) of the

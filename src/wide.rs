@@ -4,8 +4,6 @@
 //! the same order, with no fused multiply-add, so both give the same bytes;
 //! the tests compare them.
 
-use std::ops::Range;
-
 /// f32 lanes of a vector.
 pub(crate) const LANES: usize = 16;
 
@@ -30,17 +28,15 @@ impl Wide {
         }
     }
 
-    /// The squared distances `(dx² + dy²) + dz²` from `query` to the points
-    /// of the columns `xs`, `ys`, `zs` at the positions of `runs` (`count` in
-    /// all; the columns go on at least [`LANES`] values past every run) that
-    /// are `<= threshold`, in run order, at the front of `near` (grown as
-    /// needed, never shrunk, so it is not cleared for every query); returns
-    /// how many.
+    /// The squared distances `(dx² + dy²) + dz²` from `query` to the first
+    /// `count` points of the columns `xs`, `ys`, `zs` (which go on at least
+    /// [`LANES`] values further) that are `<= threshold`, in order, at the
+    /// front of `near` (grown as needed, never shrunk, so it is not cleared
+    /// for every query); returns how many.
     #[inline(always)]
     pub(crate) fn within(
         self,
         columns: [&[f32]; 3],
-        runs: &[Range<usize>],
         count: usize,
         query: [f32; 3],
         threshold: f32,
@@ -51,19 +47,17 @@ impl Wide {
         }
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
-            return within_avx512(avx512, columns, runs, query, threshold, near);
+            return within_avx512(avx512, columns, count, query, threshold, near);
         }
         let [xs, ys, zs] = columns;
         let mut kept = 0;
-        for run in runs {
-            for at in run.clone() {
-                let dx = xs[at] - query[0];
-                let dy = ys[at] - query[1];
-                let dz = zs[at] - query[2];
-                let squared = dx * dx + dy * dy + dz * dz;
-                near[kept] = squared;
-                kept += usize::from(squared <= threshold);
-            }
+        for at in 0..count {
+            let dx = xs[at] - query[0];
+            let dy = ys[at] - query[1];
+            let dz = zs[at] - query[2];
+            let squared = dx * dx + dy * dy + dz * dz;
+            near[kept] = squared;
+            kept += usize::from(squared <= threshold);
         }
         kept
     }
@@ -224,14 +218,14 @@ fn lanes_at<const N: usize>(values: &[f32], at: usize) -> [f32; N] {
 
 /// [`Wide::within`] sixteen at a time: measures, compares and packs the
 /// kept distances to the front of `near` (at least the candidate count plus
-/// [`LANES`] long) with `vcompressps`; lanes past the end of a run are
+/// [`LANES`] long) with `vcompressps`; lanes past `count` are
 /// masked off. Returns how many it kept.
 #[cfg(target_arch = "x86_64")]
 #[inline(always)]
 fn within_avx512(
     avx512: pulp::x86::V4,
     [xs, ys, zs]: [&[f32]; 3],
-    runs: &[Range<usize>],
+    count: usize,
     query: [f32; 3],
     threshold: f32,
     near: &mut [f32],
@@ -246,24 +240,22 @@ fn within_avx512(
     let [qx, qy, qz] = query.map(|value| avx512.splat_f32x16(value));
     let limit = avx512.splat_f32x16(threshold);
     let mut kept = 0;
-    for run in runs {
-        for at in run.clone().step_by(LANES) {
-            let dx = avx512.sub_f32x16(load(xs, at), qx);
-            let dy = avx512.sub_f32x16(load(ys, at), qy);
-            let dz = avx512.sub_f32x16(load(zs, at), qz);
-            let squared = avx512.add_f32x16(
-                avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
-                avx512.mul_f32x16(dz, dz),
-            );
-            let in_run = u16::MAX >> (LANES - (run.end - at).min(LANES));
-            let inside = avx512.cmp_le_f32x16(squared, limit).0 & in_run;
-            let packed: __m512 = avx512
-                .avx512f
-                ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
-            let packed: [f32; LANES] = pulp::cast(packed);
-            near[kept..kept + LANES].copy_from_slice(&packed);
-            kept += inside.count_ones() as usize;
-        }
+    for at in (0..count).step_by(LANES) {
+        let dx = avx512.sub_f32x16(load(xs, at), qx);
+        let dy = avx512.sub_f32x16(load(ys, at), qy);
+        let dz = avx512.sub_f32x16(load(zs, at), qz);
+        let squared = avx512.add_f32x16(
+            avx512.add_f32x16(avx512.mul_f32x16(dx, dx), avx512.mul_f32x16(dy, dy)),
+            avx512.mul_f32x16(dz, dz),
+        );
+        let in_range = u16::MAX >> (LANES - (count - at).min(LANES));
+        let inside = avx512.cmp_le_f32x16(squared, limit).0 & in_range;
+        let packed: __m512 = avx512
+            .avx512f
+            ._mm512_maskz_compress_ps(inside, pulp::cast(squared));
+        let packed: [f32; LANES] = pulp::cast(packed);
+        near[kept..kept + LANES].copy_from_slice(&packed);
+        kept += inside.count_ones() as usize;
     }
     kept
 }
@@ -282,7 +274,6 @@ mod tests {
         #[test]
         fn vectorised_loops_give_the_scalar_bytes(
             (xs, ys, zs) in (1usize..6).prop_flat_map(|b| (column(16 * b + 16), column(16 * b + 16), column(16 * b + 16))),
-            cuts in prop::collection::vec(0usize..96, 0..6),
             query in prop::array::uniform3(-100.0f32..100.0),
             threshold in 0.0f32..20_000.0,
             scale in 1.0f64..1e12,
@@ -290,13 +281,9 @@ mod tests {
             let (vector, scalar) = (Wide::new(true), Wide::new(false));
             let (mut near_vector, mut near_scalar) = (Vec::new(), Vec::new());
             let (mut kept_vector, mut kept_scalar) = (0, 0);
-            let end = xs.len() - LANES;
-            let mut bounds: Vec<usize> = cuts.iter().map(|&cut| cut.min(end)).chain([0, end]).collect();
-            bounds.sort_unstable();
-            let runs: Vec<Range<usize>> = bounds.windows(2).map(|pair| pair[0]..pair[1]).collect();
-            for _ in 0..2 {
-                kept_vector = vector.within([&xs, &ys, &zs], &runs, end, query, threshold, &mut near_vector);
-                kept_scalar = scalar.within([&xs, &ys, &zs], &runs, end, query, threshold, &mut near_scalar);
+            for count in [xs.len() - LANES, xs.len() - LANES - 5] {
+                kept_vector = vector.within([&xs, &ys, &zs], count, query, threshold, &mut near_vector);
+                kept_scalar = scalar.within([&xs, &ys, &zs], count, query, threshold, &mut near_scalar);
             }
             let bits = |values: &[f32]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
             prop_assert_eq!(bits(&near_vector[..kept_vector]), bits(&near_scalar[..kept_scalar]));
