@@ -60,11 +60,7 @@ impl NeighborGrid {
                 cells_and_indices(&pairs, |&(key, _)| key >> SUB_CELL_BITS, |&(_, index)| index)
             }
         };
-        // One gather of whole points (a cache miss each), then three
-        // sequential passes, rather than three gathers.
-        let gathered: Vec<[f32; 3]> = parallel::map_collect(&original, |&index| points[index as usize]);
-        let axis = |axis: usize| padded(parallel::map_collect(&gathered, |point| point[axis]));
-        let coordinates = [axis(0), axis(1), axis(2)];
+        let coordinates = gather_columns(points, &original);
         NeighborGrid {
             low,
             cell_size,
@@ -177,10 +173,32 @@ fn cells_and_indices<T: Sync>(
     (fill::concat(&keys), cell_starts, original)
 }
 
-/// `column` followed by the [`LANES`] infinities the search reads past a run.
-fn padded(mut column: Vec<f32>) -> Vec<f32> {
-    column.resize(column.len() + LANES, f32::INFINITY);
-    column
+/// The x, y and z columns of the points at `original`, each followed by
+/// the [`LANES`] infinities the search reads past a run: one gather of whole
+/// points (a cache miss each) written straight into the three columns
+/// (which start zeroed by the allocator, not by a pass of their own).
+fn gather_columns(points: &[[f32; 3]], original: &[u32]) -> [Vec<f32>; 3] {
+    let len = original.len();
+    let mut columns = [(); 3].map(|_| vec![0.0f32; len + LANES]);
+    let [xs, ys, zs] = &mut columns;
+    let parts: Vec<_> = xs[..len]
+        .chunks_mut(parallel::CHUNK_LEN)
+        .zip(ys[..len].chunks_mut(parallel::CHUNK_LEN))
+        .zip(zs[..len].chunks_mut(parallel::CHUNK_LEN))
+        .collect();
+    parallel::map_parts(parts, |part, ((xs, ys), zs)| {
+        let start = part * parallel::CHUNK_LEN;
+        for (at, &index) in original[start..start + xs.len()].iter().enumerate() {
+            let [x, y, z] = points[index as usize];
+            xs[at] = x;
+            ys[at] = y;
+            zs[at] = z;
+        }
+    });
+    for column in &mut columns {
+        column[len..].fill(f32::INFINITY);
+    }
+    columns
 }
 
 /// Points in cell order: each one's sorting key (its cell's key, then its
