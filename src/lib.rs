@@ -110,6 +110,7 @@ pub mod plane;
 mod plane_filter;
 mod plane_fit;
 mod projection;
+mod radix_sort;
 #[cfg(feature = "render")]
 pub mod render;
 #[cfg(feature = "rerun")]

@@ -8,6 +8,7 @@
 
 use crate::fill::{self, ElementMap};
 use crate::parallel;
+use crate::radix_sort;
 use crate::simd;
 use crate::wide::LANES;
 
@@ -213,8 +214,9 @@ enum SortedByCell {
 /// Every point's sorting key and input index, in cell order. A grid with
 /// no more cells than points is sorted by counting (points of a cell in
 /// input order, sub-cells ignored); otherwise key and index are packed into
-/// one `u64` (key above index) where both fit, in place of the keys, which
-/// sorts twice as fast as pairs.
+/// one `u64` (key above index) where both fit, in place of the keys, and
+/// sorted by the key's bits alone (stably, so equal keys stay in index
+/// order); pairs are sorted otherwise.
 fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> SortedByCell {
     let index_bits = usize::BITS - points.len().leading_zeros();
     let [nx, ny, nz] = indexer.dims;
@@ -230,9 +232,8 @@ fn sort_by_cell(points: &[[f32; 3]], indexer: &CellIndexer) -> SortedByCell {
                 *key = *key << index_bits | index as u64;
             }
         });
-        parallel::sort_unstable_by_key(&mut keys, |&packed| packed);
         SortedByCell::Packed {
-            packed: keys,
+            packed: radix_sort::sort_by_bits(keys, index_bits..index_bits + key_bits),
             index_bits,
         }
     } else {
