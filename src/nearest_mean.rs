@@ -2,11 +2,10 @@
 //! mean root, without sorting.
 //!
 //! The candidates within a guessed reach are packed first (see
-//! [`Candidates::within`]); they are counted against eight thresholds up to
-//! that reach at once. With the lowest threshold holding k + 1 of them and
-//! the one below it fewer, every value below the lower one is among the
-//! k + 1 nearest and only the few between the two are selected from. The
-//! roots are summed in fixed point, exactly, so the mean does not depend on
+//! [`Candidates::within`]); the lowest of eight thresholds up to that reach
+//! holding k + 1 of them is found by bisection. The one below it holds
+//! fewer, so every value up to it is among the k + 1 nearest and only the
+//! few between the two are selected from. The roots are summed in fixed point, exactly, so the mean does not depend on
 //! the order the candidates came in. Sorting a few dozen values per point
 //! took longer than measuring all the distances.
 
@@ -96,8 +95,8 @@ pub(crate) fn nearest_mean(
 }
 
 /// The lowest of the ascending `thresholds` that at least `wanted` of the
-/// first `len` of `values` are `<= to`, with that count, by bisection: three
-/// or four counting passes rather than one per threshold.
+/// first `len` of `values` are `<=`, with how many are, found by bisection:
+/// three or four counting passes rather than one per threshold.
 #[inline(always)]
 fn lowest_rung(
     wide: Wide,
@@ -110,7 +109,7 @@ fn lowest_rung(
     let mut count_at_high = 0;
     while low < high {
         let middle = (low + high) / 2;
-        let [count] = wide.counts_within(values, len, &[thresholds[middle]]);
+        let count = wide.count_within(values, len, thresholds[middle]);
         if count >= wanted {
             high = middle;
             count_at_high = count;

@@ -1,6 +1,6 @@
-//! The k-nearest search's three inner loops, with AVX-512 where this CPU
-//! has it (found at run time, called through `pulp`'s safe wrappers) and a
-//! scalar twin elsewhere. Each pair does the same f32 and f64 operations in
+//! The k-nearest search's inner loops (measuring, counting, packing and
+//! summing roots), with AVX-512 where this CPU has it (found at run time,
+//! called through `pulp`'s safe wrappers) and a scalar twin elsewhere. Each pair does the same f32 and f64 operations in
 //! the same order, with no fused multiply-add, so both give the same bytes;
 //! the tests compare them.
 
@@ -139,34 +139,22 @@ impl Wide {
         (low, between)
     }
 
-    /// How many of the first `len` of `values` are `<= thresholds[i]`, for
-    /// each `i`. Fastest when `values` goes on [`LANES`] past `len`.
+    /// How many of the first `len` of `values` are `<= threshold`. Fastest
+    /// when `values` goes on [`LANES`] past `len`.
     #[inline(always)]
-    pub(crate) fn counts_within<const N: usize>(
-        self,
-        values: &[f32],
-        len: usize,
-        thresholds: &[f32; N],
-    ) -> [usize; N] {
-        let mut counts = [0; N];
+    pub(crate) fn count_within(self, values: &[f32], len: usize, threshold: f32) -> usize {
         #[cfg(target_arch = "x86_64")]
         if let Some(avx512) = self.avx512 {
-            let limits = thresholds.map(|threshold| avx512.splat_f32x16(threshold));
+            let limit = avx512.splat_f32x16(threshold);
+            let mut count = 0;
             for at in (0..len).step_by(LANES) {
                 let block = pulp::cast(lanes_at::<LANES>(values, at));
                 let in_range = u16::MAX >> (LANES - (len - at).min(LANES));
-                for (count, &limit) in counts.iter_mut().zip(&limits) {
-                    *count += (avx512.cmp_le_f32x16(block, limit).0 & in_range).count_ones() as usize;
-                }
+                count += (avx512.cmp_le_f32x16(block, limit).0 & in_range).count_ones() as usize;
             }
-            return counts;
+            return count;
         }
-        for &value in &values[..len] {
-            for (count, &threshold) in counts.iter_mut().zip(thresholds) {
-                *count += usize::from(value <= threshold);
-            }
-        }
-        counts
+        values[..len].iter().filter(|&&value| value <= threshold).count()
     }
 
     /// The sum of `(sqrt(value as f64) * scale) as u64` over the first `len`
@@ -290,7 +278,9 @@ mod tests {
             let len = xs.len() - 3;
             let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
             for values in [&xs[..], &xs[..len]] {
-                prop_assert_eq!(vector.counts_within(values, len, &thresholds), scalar.counts_within(values, len, &thresholds));
+                for threshold in thresholds {
+                    prop_assert_eq!(vector.count_within(values, len, threshold), scalar.count_within(values, len, threshold));
+                }
             }
             let (mut kept_vector, mut kept_scalar) = (xs.clone(), xs.clone());
             let kept = vector.retain_within(&mut kept_vector, len, threshold / 200.0);
