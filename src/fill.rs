@@ -112,6 +112,17 @@ impl<T: Copy> Piece<'_, T> {
         self.slots[self.filled..end].write_copy_of_slice(values);
         self.filled = end;
     }
+
+    /// Appends `values` after those already written, one by one.
+    ///
+    /// # Panics
+    /// When they do not fit.
+    pub(crate) fn extend(&mut self, values: impl IntoIterator<Item = T>) {
+        for value in values {
+            self.slots[self.filled].write(value);
+            self.filled += 1;
+        }
+    }
 }
 
 /// `map` of every item, written back in place; or `Err` with the lowest index

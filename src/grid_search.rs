@@ -44,15 +44,26 @@ impl Pending {
     }
 }
 
+/// Which slot of [`MeanSlots`] a point's mean goes to.
+#[derive(Clone, Copy)]
+pub(crate) enum Slot {
+    /// The point's position in the grid searched.
+    Position,
+    /// The point's id in the grid searched (see [`NeighborGrid::ids`]).
+    Id,
+}
+
 /// Searches `radius` cells around the cells of `queries` (positions in cell
 /// order, ascending) for each one's `k` nearest other points, records the
-/// means it finds in `means` and returns the positions still pending.
+/// means it finds in `means` at their `slot` and returns the positions still
+/// pending.
 pub(crate) fn search(
     grid: &NeighborGrid,
     queries: &[u32],
     k: usize,
     radius: u64,
     means: &MeanSlots,
+    slot: Slot,
 ) -> Pending {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let pending = parallel::map_parts(tasks, |_, queries| {
@@ -62,13 +73,16 @@ pub(crate) fn search(
             k,
             radius,
         });
-        // Recorded after the search, in a loop of nothing else: stored
-        // during it, each mean's cache miss held up the search's own stores
-        // behind it (the 1M-point scene's first search took 346 ms on one
-        // thread that way, 294 ms this way).
+        // Recorded after the search, in a loop of nothing else: a store
+        // that misses the cache (a slot far from the last) held up the
+        // search's own stores behind it.
         for (&position, &mean) in queries.iter().zip(&found) {
             if !mean.is_nan() {
-                means.set(grid.original()[position as usize], mean);
+                let at = match slot {
+                    Slot::Position => position,
+                    Slot::Id => grid.ids()[position as usize],
+                };
+                means.set(at, mean);
             }
         }
         (crowded, isolated)

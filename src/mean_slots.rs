@@ -18,13 +18,13 @@ impl MeanSlots {
         }
     }
 
-    /// Records the mean of the point at input `index`.
+    /// Records the mean of the point of slot `slot`.
     #[inline(always)]
-    pub(crate) fn set(&self, index: u32, mean: f64) {
-        self.bits[index as usize].store(mean.to_bits(), Ordering::Relaxed);
+    pub(crate) fn set(&self, slot: u32, mean: f64) {
+        self.bits[slot as usize].store(mean.to_bits(), Ordering::Relaxed);
     }
 
-    /// The means, in input order (in the slots' own allocation).
+    /// The means, in slot order (in the slots' own allocation).
     pub(crate) fn into_means(self) -> Vec<f64> {
         self.bits
             .into_iter()

@@ -33,8 +33,9 @@ pub(crate) struct NeighborGrid {
     /// The points' x, y and z coordinates, each in cell order, then
     /// [`LANES`] infinities.
     pub(crate) coordinates: [Vec<f32>; 3],
-    /// Input index of each sorted point.
-    original: Vec<u32>,
+    /// Each sorted point's id: its input index, or in a coarsened grid its
+    /// position in the grid it was coarsened from.
+    ids: Vec<u32>,
 }
 
 impl NeighborGrid {
@@ -69,13 +70,14 @@ impl NeighborGrid {
             cell_keys,
             cell_starts,
             coordinates,
-            original,
+            ids: original,
         }
     }
 
     /// The same points in cells `factor` (>= 1) times as large along each
     /// axis, each made of whole cells of this grid: built by moving whole
-    /// cells in order rather than sorting points again.
+    /// cells in order rather than sorting points again. Its points' ids are
+    /// their positions in this grid.
     pub(crate) fn coarsened(&self, factor: u64) -> NeighborGrid {
         let dims = self.dims.map(|cells| cells.div_ceil(factor));
         let [nx, ny, _] = dims;
@@ -84,7 +86,7 @@ impl NeighborGrid {
             ((z * ny + y) * nx + x, cell as u32)
         });
         parallel::sort_unstable_by_key(&mut order, |&pair| pair);
-        let points = self.original.len();
+        let points = self.ids.len();
         let run = |fine: u32| {
             self.cell_starts[fine as usize] as usize..self.cell_starts[fine as usize + 1] as usize
         };
@@ -105,9 +107,10 @@ impl NeighborGrid {
             .iter()
             .map(|part| part.iter().map(|&(_, fine)| run(fine).len()).sum())
             .collect();
-        let original = fill::fill_pieces(&lens, |part, piece| {
+        let ids = fill::fill_pieces(&lens, |part, piece| {
             for &(_, fine) in parts[part] {
-                piece.extend_from_slice(&self.original[run(fine)]);
+                let positions = run(fine);
+                piece.extend(positions.start as u32..positions.end as u32);
             }
         });
         lens.push(LANES);
@@ -129,7 +132,7 @@ impl NeighborGrid {
             cell_keys,
             cell_starts,
             coordinates: columns,
-            original,
+            ids,
         }
     }
 
@@ -138,9 +141,14 @@ impl NeighborGrid {
         self.coordinates.each_ref().map(Vec::as_slice)
     }
 
-    /// The input index of each point, in cell order.
-    pub(crate) fn original(&self) -> &[u32] {
-        &self.original
+    /// The id of each point, in cell order (see [`NeighborGrid::coarsened`]).
+    pub(crate) fn ids(&self) -> &[u32] {
+        &self.ids
+    }
+
+    /// The ids, without the rest of the grid.
+    pub(crate) fn into_ids(self) -> Vec<u32> {
+        self.ids
     }
 
     /// The cell coordinates of an occupied cell's key.

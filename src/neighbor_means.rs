@@ -15,7 +15,7 @@ use kiddo::leaf_strategy::VecOfArenas;
 use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
 
 use crate::error::{Error, Result};
-use crate::grid_search::search;
+use crate::grid_search::{Slot, search};
 use crate::mean_slots::MeanSlots;
 use crate::nearest_mean;
 use crate::neighbor_grid::NeighborGrid;
@@ -39,6 +39,17 @@ const COARSE_CELLS: f64 = 1.5;
 /// grid; more go to the k-d tree.
 const WIDENING_LIMIT: usize = 1024;
 
+/// Every point's mean distance to its k nearest other points, in the order
+/// the neighbour grid sorted the points into, with each one's input index:
+/// the searches record their answers in that order, where neighbouring
+/// answers share a cache line, rather than scattered over the input order.
+pub(crate) struct NeighborMeans {
+    /// The means, in grid order.
+    pub(crate) means: Vec<f64>,
+    /// The input index of each.
+    pub(crate) indices: Vec<u32>,
+}
+
 /// The mean distance of each of `points` (finite, more than `k`, inside
 /// `low`..`high`) to its `k` nearest other points.
 pub(crate) fn mean_neighbor_distances(
@@ -46,31 +57,37 @@ pub(crate) fn mean_neighbor_distances(
     low: [f64; 3],
     high: [f64; 3],
     k: usize,
-) -> Result<Vec<f64>> {
+) -> Result<NeighborMeans> {
     let means = MeanSlots::new(points.len());
     let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
-    let first = search(&fine, &everything, k, 1, &means);
-    let mut pending = search(&fine, &first.crowded, k, 2, &means).into_all();
+    let first = search(&fine, &everything, k, 1, &means, Slot::Position);
+    let mut pending = search(&fine, &first.crowded, k, 2, &means, Slot::Position).into_all();
     pending.extend(first.isolated);
-    let pending = original_indices(&fine, &pending);
+    pending.sort_unstable();
     if pending.is_empty() {
-        return Ok(means.into_means());
+        return Ok(NeighborMeans {
+            means: means.into_means(),
+            indices: fine.into_ids(),
+        });
     }
     let coarse_size = if pending.len() > k {
-        let sparse: Vec<[f32; 3]> = pending.iter().map(|&index| points[index as usize]).collect();
+        let sparse: Vec<[f32; 3]> = pending
+            .iter()
+            .map(|&position| points[fine.ids()[position as usize] as usize])
+            .collect();
         typical_kth_distance(&sparse, k) * COARSE_CELLS
     } else {
         fine.cell_size * 4.0
     };
     let coarse = fine.coarsened((coarse_size / fine.cell_size).round().max(2.0) as u64);
-    drop(fine);
+    let indices = fine.into_ids();
     let mut queries = grid_positions(&coarse, &pending);
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
     while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
-        queries = search(&coarse, &queries, k, radius, &means).into_all();
+        queries = search(&coarse, &queries, k, radius, &means, Slot::Id).into_all();
         if radius >= widest {
             break;
         }
@@ -80,51 +97,54 @@ pub(crate) fn mean_neighbor_distances(
             (radius * 2).min(widest)
         };
     }
-    let pending = original_indices(&coarse, &queries);
+    let pending: Vec<u32> = queries
+        .iter()
+        .map(|&position| coarse.ids()[position as usize])
+        .collect();
     drop(coarse);
     if !pending.is_empty() {
-        answer_with_tree(points, &pending, k, &means)?;
+        answer_with_tree(points, &indices, &pending, k, &means)?;
     }
-    Ok(means.into_means())
+    Ok(NeighborMeans {
+        means: means.into_means(),
+        indices,
+    })
 }
 
-/// The input indices of `positions` in `grid`'s order, ascending.
-fn original_indices(grid: &NeighborGrid, positions: &[u32]) -> Vec<u32> {
-    let mut indices: Vec<u32> = positions
-        .iter()
-        .map(|&position| grid.original()[position as usize])
-        .collect();
-    indices.sort_unstable();
-    indices
-}
-
-/// The positions in `grid`'s order of the input `indices`, ascending.
-fn grid_positions(grid: &NeighborGrid, indices: &[u32]) -> Vec<u32> {
-    let mut is_wanted = vec![false; grid.original().len()];
-    for &index in indices {
-        is_wanted[index as usize] = true;
+/// The positions in `grid`'s order of the points whose ids are `ids`,
+/// ascending.
+fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
+    let mut is_wanted = vec![false; grid.ids().len()];
+    for &id in ids {
+        is_wanted[id as usize] = true;
     }
-    (0..grid.original().len() as u32)
-        .filter(|&position| is_wanted[grid.original()[position as usize] as usize])
+    (0..grid.ids().len() as u32)
+        .filter(|&position| is_wanted[grid.ids()[position as usize] as usize])
         .collect()
 }
 
-/// Answers the points at the input `indices` with a k-d tree over all of
-/// `points`.
-fn answer_with_tree(points: &[[f32; 3]], indices: &[u32], k: usize, means: &MeanSlots) -> Result<()> {
+/// Answers the points at the `slots` of the fine grid (input indices
+/// `indices[slot]`) with a k-d tree over all of `points`.
+fn answer_with_tree(
+    points: &[[f32; 3]],
+    indices: &[u32],
+    slots: &[u32],
+    k: usize,
+    means: &MeanSlots,
+) -> Result<()> {
     let tree: NeighbourTree = KdTree::new_from_slice(points)
         .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
     let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
-    let answers = parallel::map_collect(indices, |&index| {
+    let answers = parallel::map_collect(slots, |&slot| {
         let neighbors = tree
-            .query(&points[index as usize])
+            .query(&points[indices[slot as usize] as usize])
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         let squared: Vec<f32> = neighbors.iter().map(|neighbor| neighbor.distance).collect();
         nearest_mean::mean_root(Wide::new(false), &squared, k)
     });
-    for (&index, mean) in indices.iter().zip(answers) {
-        means.set(index, mean);
+    for (&slot, mean) in slots.iter().zip(answers) {
+        means.set(slot, mean);
     }
     Ok(())
 }
@@ -186,7 +206,11 @@ mod tests {
         fn grid_means_are_the_brute_force_means_bit_for_bit(points in uneven_cloud(), k in 1usize..24) {
             prop_assume!(points.len() > k);
             let (low, high) = bounds(&points);
-            let means = mean_neighbor_distances(&points, low, high, k).unwrap();
+            let found = mean_neighbor_distances(&points, low, high, k).unwrap();
+            let mut means = vec![f64::NAN; points.len()];
+            for (&mean, &index) in found.means.iter().zip(&found.indices) {
+                means[index as usize] = mean;
+            }
             let expected = brute_force(&points, k);
             for (index, (mean, expected)) in means.iter().zip(&expected).enumerate() {
                 prop_assert_eq!(mean.to_bits(), expected.to_bits(), "point {}: {} against {}", index, mean, expected);
@@ -198,7 +222,7 @@ mod tests {
             prop_assume!(points.len() > k);
             let slots = MeanSlots::new(points.len());
             let every: Vec<u32> = (0..points.len() as u32).collect();
-            answer_with_tree(&points, &every, k, &slots).unwrap();
+            answer_with_tree(&points, &every, &every, k, &slots).unwrap();
             let means = slots.into_means();
             let expected = brute_force(&points, k);
             for (mean, expected) in means.iter().zip(&expected) {
@@ -214,6 +238,7 @@ mod tests {
         assert!(
             mean_neighbor_distances(&points, low, high, 5)
                 .unwrap()
+                .means
                 .iter()
                 .all(|&mean| mean == 0.0)
         );

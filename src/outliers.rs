@@ -8,7 +8,7 @@ use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::fill;
-use crate::neighbor_means;
+use crate::neighbor_means::{self, NeighborMeans};
 use crate::parallel;
 use crate::partition::Partition;
 
@@ -76,7 +76,7 @@ impl PointCloud {
     /// `<= m + standard_deviation_ratio * s` are kept. Distances are computed
     /// about the cloud's centroid, so clouds far from the origin lose no
     /// precision. Working memory peaks at about 63 bytes a point beyond the
-    /// cloud (measured 60.9 at 1M points and 62.7 at 4M).
+    /// cloud (measured 60.7 at 1M points and 62.5 at 4M).
     ///
     /// # Errors
     /// `num_neighbors` 0 or not below the point count; `standard_deviation_ratio`
@@ -110,11 +110,11 @@ impl PointCloud {
                 ),
             ));
         }
-        let mean_distances = mean_neighbor_distances(self.positions(), k)?;
-        let n = mean_distances.len() as f64;
-        let mean = chunked_sum(&mean_distances, |d| d) / n;
-        let variance = chunked_sum(&mean_distances, |d| (d - mean) * (d - mean)) / (n - 1.0);
-        let kept = within_limit(&mean_distances, mean + ratio * variance.sqrt());
+        let found = mean_neighbor_distances(self.positions(), k)?;
+        let n = found.means.len() as f64;
+        let mean = chunked_sum(&found.means, |d| d) / n;
+        let variance = chunked_sum(&found.means, |d| (d - mean) * (d - mean)) / (n - 1.0);
+        let kept = within_limit(&found, mean + ratio * variance.sqrt());
         Ok(Partition::from_kept(kept, self.len()))
     }
 
@@ -146,22 +146,55 @@ fn chunked_sum(values: &[f64], term: impl Fn(f64) -> f64 + Sync + Send) -> f64 {
     .sum()
 }
 
-/// The sorted indices of the points whose mean distance is `<= limit`,
-/// found per work unit and joined in order.
-fn within_limit(mean_distances: &[f64], limit: f64) -> Vec<usize> {
-    let per_unit = parallel::map_chunks(mean_distances, |chunk_index, chunk| {
-        let start = chunk_index * parallel::CHUNK_LEN;
-        (start..start + chunk.len())
-            .filter(|&index| mean_distances[index] <= limit)
-            .collect::<Vec<usize>>()
+/// Parts of the grid order whose kept points are marked in bitmaps of
+/// their own (see [`within_limit`]).
+const MARKING_PARTS: usize = 4;
+
+/// The sorted input indices of the points whose mean distance is `<= limit`:
+/// marked in a bitmap over the input indices (one per part of the grid
+/// order, ORed together, since a point's mark does not depend on the order
+/// of marking), then read off it per work unit and joined in order. A
+/// bitmap stays in cache where a list of kept indices would need sorting.
+fn within_limit(found: &NeighborMeans, limit: f64) -> Vec<usize> {
+    let len = found.means.len();
+    let words = len.div_ceil(64);
+    let part_len = len.div_ceil(MARKING_PARTS).max(1);
+    let parts: Vec<usize> = (0..len.div_ceil(part_len)).collect();
+    let bitmaps = parallel::map_parts(parts, |part, _| {
+        let range = part * part_len..((part + 1) * part_len).min(len);
+        let mut bits = vec![0u64; words];
+        for (&mean, &index) in found.means[range.clone()].iter().zip(&found.indices[range]) {
+            bits[index as usize / 64] |= u64::from(mean <= limit) << (index % 64);
+        }
+        bits
     });
-    let parts: Vec<&[usize]> = per_unit.iter().map(Vec::as_slice).collect();
-    fill::concat(&parts)
+    let merged = parallel::map_collect_enumerated(&bitmaps[0], |word, &first| {
+        bitmaps[1..]
+            .iter()
+            .fold(first, |bits, bitmap| bits | bitmap[word])
+    });
+    let lens = parallel::map_chunks(&merged, |_, chunk| {
+        chunk.iter().map(|bits| bits.count_ones() as usize).sum()
+    });
+    fill::fill_pieces(&lens, |unit, piece| {
+        let start = unit * parallel::CHUNK_LEN;
+        let end = (start + parallel::CHUNK_LEN).min(words);
+        for (word, &bits) in (start..end).zip(&merged[start..end]) {
+            let mut rest = bits;
+            piece.extend(std::iter::from_fn(|| {
+                (rest != 0).then(|| {
+                    let bit = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    word * 64 + bit
+                })
+            }));
+        }
+    })
 }
 
 /// Every point's mean distance to its `k` nearest other points, in f64,
 /// measured about the cloud's centroid.
-fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Vec<f64>> {
+fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<NeighborMeans> {
     let (low, high) = bounding_box(positions)?;
     let sums = parallel::map_chunks(positions, |_, chunk| {
         chunk
