@@ -210,3 +210,20 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Neighb
     let centred_high = [0, 1, 2].map(|axis| high[axis] - centroid[axis]);
     neighbor_means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kept_indices_come_out_sorted_across_bitmap_parts_and_work_units() {
+        // More points than one work unit of bitmap words covers, in an order
+        // unrelated to the input's.
+        let len = 64 * parallel::CHUNK_LEN + 1000;
+        let indices: Vec<u32> = (0..len as u64).map(|i| (i * 7919 % len as u64) as u32).collect();
+        let means: Vec<f64> = indices.iter().map(|&index| f64::from(index % 5)).collect();
+        let found = NeighborMeans { means, indices };
+        let expected: Vec<usize> = (0..len).filter(|index| index % 5 <= 2).collect();
+        assert_eq!(within_limit(&found, 2.0), expected);
+    }
+}
