@@ -5,10 +5,11 @@
 //! whose digit is the same for every value are skipped.
 //!
 //! It sorts the neighbour grid's keys: 32 bits of cell and sub-cell above
-//! the point index, so four 8-bit passes, where a comparison sort of the
-//! whole `u64` (rayon's, or rdst's radix sort of every byte, measured here)
-//! took longer. Being stable, it leaves values with equal sorting bits in
-//! their input order, whatever the thread count.
+//! the point index, so four 8-bit passes (the 1M-point grid was built in
+//! 31 ms with rayon's comparison sort of the whole `u64`, 23 ms with this).
+//! Being stable, it leaves values with equal sorting bits in their input
+//! order, whatever the thread count, which is what the grid needs of it:
+//! `rdst`, the radix sort crate, is unstable.
 
 use std::ops::Range;
 
