@@ -5,8 +5,9 @@
 //! [`Candidates::within`]); the lowest of eight thresholds up to that reach
 //! holding k + 1 of them is found by bisection. The one below it holds
 //! fewer, so every value up to it is among the k + 1 nearest and only the
-//! few between the two are selected from. The roots are summed in fixed point, exactly, so the mean does not depend on
-//! the order the candidates came in. Sorting a few dozen values per point
+//! few between the two are selected from. The roots are summed in fixed
+//! point, exactly, so the mean does not depend on the order the candidates
+//! came in. Sorting a few dozen values per point
 //! took longer than measuring all the distances.
 
 use crate::near_candidates::Candidates;
@@ -65,7 +66,8 @@ pub(crate) fn nearest_mean(
         match lowest_rung(wide, &buffer[..], len, &thresholds, wanted) {
             Some((0, count)) if count > wanted + MAX_EXCESS && base > 0.0 => base *= 0.5,
             Some((0, _)) => {
-                len = wide.retain_within(buffer, len, thresholds[0]);
+                let rung = (thresholds[0], thresholds[0]);
+                len = wide.split_within(buffer, len, rung, &mut selection.edge).0;
                 break;
             }
             Some((rung, _)) => {

@@ -62,7 +62,7 @@ impl NeighborGrid {
                 cells_and_indices(&pairs, |&(key, _)| key >> SUB_CELL_BITS, |&(_, index)| index)
             }
         };
-        let coordinates = gather_columns(points, &original);
+        let coordinates = gather_columns(&original, |index| points[index as usize]);
         NeighborGrid {
             low,
             cell_size,
@@ -75,7 +75,7 @@ impl NeighborGrid {
     }
 
     /// The same points in cells `factor` (>= 1) times as large along each
-    /// axis, each made of whole cells of this grid: built by moving whole
+    /// axis, each made of whole cells of this grid: built by listing whole
     /// cells in order rather than sorting points again. Its points' ids are
     /// their positions in this grid.
     pub(crate) fn coarsened(&self, factor: u64) -> NeighborGrid {
@@ -103,7 +103,7 @@ impl NeighborGrid {
         cell_starts.push(points as u32);
         // The points move in parallel, a part of consecutive fine cells each.
         let parts: Vec<&[(u64, u32)]> = order.chunks(CELLS_PER_PART).collect();
-        let mut lens: Vec<usize> = parts
+        let lens: Vec<usize> = parts
             .iter()
             .map(|part| part.iter().map(|&(_, fine)| run(fine).len()).sum())
             .collect();
@@ -113,18 +113,11 @@ impl NeighborGrid {
                 piece.extend(positions.start as u32..positions.end as u32);
             }
         });
-        lens.push(LANES);
-        let column = |axis: usize| {
-            fill::fill_pieces(&lens, |part, piece| match parts.get(part) {
-                Some(cells) => {
-                    for &(_, fine) in *cells {
-                        piece.extend_from_slice(&self.coordinates[axis][run(fine)]);
-                    }
-                }
-                None => piece.extend_from_slice(&[f32::INFINITY; LANES]),
-            })
-        };
-        let columns = [column(0), column(1), column(2)];
+        let columns = gather_columns(&ids, |position| {
+            self.coordinates
+                .each_ref()
+                .map(|column| column[position as usize])
+        });
         NeighborGrid {
             low: self.low,
             cell_size: self.cell_size * factor as f64,
@@ -182,12 +175,13 @@ fn cells_and_indices<T: Sync>(
     (fill::concat(&keys), cell_starts, original)
 }
 
-/// The x, y and z columns of the points at `original`, each followed by
-/// the [`LANES`] infinities the search reads past a run: one gather of whole
-/// points (a cache miss each) written straight into the three columns
-/// (which start zeroed by the allocator, not by a pass of their own).
-fn gather_columns(points: &[[f32; 3]], original: &[u32]) -> [Vec<f32>; 3] {
-    let len = original.len();
+/// The x, y and z columns of the points `point(source)` of `sources`, each
+/// followed by the [`LANES`] infinities the search reads past a run: one
+/// gather of whole points (a cache miss each) written straight into the
+/// three columns (which start zeroed by the allocator, not by a pass of
+/// their own).
+fn gather_columns(sources: &[u32], point: impl Fn(u32) -> [f32; 3] + Sync) -> [Vec<f32>; 3] {
+    let len = sources.len();
     let mut columns = [(); 3].map(|_| vec![0.0f32; len + LANES]);
     let [xs, ys, zs] = &mut columns;
     let parts: Vec<_> = xs[..len]
@@ -197,8 +191,8 @@ fn gather_columns(points: &[[f32; 3]], original: &[u32]) -> [Vec<f32>; 3] {
         .collect();
     parallel::map_parts(parts, |part, ((xs, ys), zs)| {
         let start = part * parallel::CHUNK_LEN;
-        for (at, &index) in original[start..start + xs.len()].iter().enumerate() {
-            let [x, y, z] = points[index as usize];
+        for (at, &source) in sources[start..start + xs.len()].iter().enumerate() {
+            let [x, y, z] = point(source);
             xs[at] = x;
             ys[at] = y;
             zs[at] = z;

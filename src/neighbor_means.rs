@@ -4,9 +4,9 @@
 //! answers nearly every point from the 3 x 3 x 3 cells around it, then from
 //! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; a second,
 //! coarser grid of whole cells sized for the points still pending (isolated
-//! ones) answers those, widening its search while few remain; a `kiddo` k-d tree answers whatever is left (clouds of very
-//! uneven density). Every path measures the same f32 distances and sums them
-//! the same way ([`nearest_mean::mean_root`]), so a point's mean does not
+//! ones) answers those, widening its search while few remain; a `kiddo` k-d
+//! tree answers whatever is left (clouds of very uneven density). Every
+//! path measures the same f32 distances and sums them the same way ([`nearest_mean::mean_root`]), so a point's mean does not
 //! depend on which path found it, and none depends on the thread count.
 
 use std::num::NonZeroUsize;
@@ -15,7 +15,7 @@ use kiddo::leaf_strategy::VecOfArenas;
 use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
 
 use crate::error::{Error, Result};
-use crate::grid_search::{Slot, search};
+use crate::grid_search::{Pending, Slot, search};
 use crate::mean_slots::MeanSlots;
 use crate::nearest_mean;
 use crate::neighbor_grid::NeighborGrid;
@@ -63,9 +63,12 @@ pub(crate) fn mean_neighbor_distances(
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
     let first = search(&fine, &everything, k, 1, &means, Slot::Position);
-    let mut pending = search(&fine, &first.crowded, k, 2, &means, Slot::Position).into_all();
-    pending.extend(first.isolated);
-    pending.sort_unstable();
+    let second = search(&fine, &first.crowded, k, 2, &means, Slot::Position);
+    let pending = Pending {
+        crowded: second.crowded,
+        isolated: [first.isolated, second.isolated].concat(),
+    }
+    .into_all();
     if pending.is_empty() {
         return Ok(NeighborMeans {
             means: means.into_means(),

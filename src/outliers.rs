@@ -158,10 +158,8 @@ const MARKING_PARTS: usize = 4;
 fn within_limit(found: &NeighborMeans, limit: f64) -> Vec<usize> {
     let len = found.means.len();
     let words = len.div_ceil(64);
-    let part_len = len.div_ceil(MARKING_PARTS).max(1);
-    let parts: Vec<usize> = (0..len.div_ceil(part_len)).collect();
-    let bitmaps = parallel::map_parts(parts, |part, _| {
-        let range = part * part_len..((part + 1) * part_len).min(len);
+    let parts = parallel::ranges(len, len.div_ceil(MARKING_PARTS).max(1));
+    let bitmaps = parallel::map_parts(parts, |_, range| {
         let mut bits = vec![0u64; words];
         for (&mean, &index) in found.means[range.clone()].iter().zip(&found.indices[range]) {
             bits[index as usize / 64] |= u64::from(mean <= limit) << (index % 64);

@@ -58,6 +58,15 @@ where
     }
 }
 
+/// `0..len` in consecutive ranges of `step` (> 0) items, the last one
+/// shorter: parts of work over positions that are not a slice of their own.
+pub(crate) fn ranges(len: usize, step: usize) -> Vec<std::ops::Range<usize>> {
+    (0..len)
+        .step_by(step)
+        .map(|start| start..(start + step).min(len))
+        .collect()
+}
+
 /// `f(part_index, part)` for each of `parts` (disjoint pieces of work, such as
 /// output slices), results in part order.
 pub(crate) fn map_parts<P, R, F>(parts: Vec<P>, f: F) -> Vec<R>

@@ -1,7 +1,5 @@
 //! [`Partition`]: a filter's kept and removed indices, and the two clouds they make.
 
-use std::ops::Range;
-
 use crate::cloud::PointCloud;
 use crate::error::Result;
 use crate::fill;
@@ -39,10 +37,7 @@ impl Partition {
     /// ```
     #[must_use]
     pub fn from_kept(kept: Vec<usize>, len: usize) -> Self {
-        let units: Vec<Range<usize>> = (0..len)
-            .step_by(parallel::CHUNK_LEN)
-            .map(|start| start..(start + parallel::CHUNK_LEN).min(len))
-            .collect();
+        let units = parallel::ranges(len, parallel::CHUNK_LEN);
         let removed_per_unit = parallel::map_parts(units, |_, unit| {
             let first_kept = kept.partition_point(|&index| index < unit.start);
             let mut next = kept[first_kept..].iter().copied().peekable();

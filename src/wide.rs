@@ -1,6 +1,7 @@
 //! The k-nearest search's inner loops (measuring, counting, packing and
 //! summing roots), with AVX-512 where this CPU has it (found at run time,
-//! called through `pulp`'s safe wrappers) and a scalar twin elsewhere. Each pair does the same f32 and f64 operations in
+//! called through `pulp`'s safe wrappers) and a scalar twin elsewhere.
+//! Each pair does the same f32 and f64 operations in
 //! the same order, with no fused multiply-add, so both give the same bytes;
 //! the tests compare them.
 
@@ -58,37 +59,6 @@ impl Wide {
             let squared = dx * dx + dy * dy + dz * dz;
             near[kept] = squared;
             kept += usize::from(squared <= threshold);
-        }
-        kept
-    }
-
-    /// Moves the first `len` values of `values` that are `<= threshold` to
-    /// its front, in order; returns how many. `values` goes on at least
-    /// [`LANES`] past `len`.
-    #[inline(always)]
-    pub(crate) fn retain_within(self, values: &mut [f32], len: usize, threshold: f32) -> usize {
-        #[cfg(target_arch = "x86_64")]
-        if let Some(avx512) = self.avx512 {
-            use std::arch::x86_64::__m512;
-            let limit = avx512.splat_f32x16(threshold);
-            let mut kept = 0;
-            for at in (0..len).step_by(LANES) {
-                let lanes: [f32; LANES] = values[at..at + LANES].try_into().expect("slack past len");
-                let block = pulp::cast(lanes);
-                let in_range = u16::MAX >> (LANES - (len - at).min(LANES));
-                let inside = avx512.cmp_le_f32x16(block, limit).0 & in_range;
-                let packed: __m512 = avx512.avx512f._mm512_maskz_compress_ps(inside, pulp::cast(block));
-                let packed: [f32; LANES] = pulp::cast(packed);
-                values[kept..kept + LANES].copy_from_slice(&packed);
-                kept += inside.count_ones() as usize;
-            }
-            return kept;
-        }
-        let mut kept = 0;
-        for position in 0..len {
-            let value = values[position];
-            values[kept] = value;
-            kept += usize::from(value <= threshold);
         }
         kept
     }
@@ -282,17 +252,15 @@ mod tests {
                     prop_assert_eq!(vector.count_within(values, len, threshold), scalar.count_within(values, len, threshold));
                 }
             }
-            let (mut kept_vector, mut kept_scalar) = (xs.clone(), xs.clone());
-            let kept = vector.retain_within(&mut kept_vector, len, threshold / 200.0);
-            prop_assert_eq!(kept, scalar.retain_within(&mut kept_scalar, len, threshold / 200.0));
-            prop_assert_eq!(bits(&kept_vector[..kept]), bits(&kept_scalar[..kept]));
-            let rungs = (threshold / 400.0, threshold / 200.0);
-            let (mut split_vector, mut split_scalar) = (xs.clone(), xs.clone());
-            let (mut edge_vector, mut edge_scalar) = (Vec::new(), Vec::new());
-            let counts = vector.split_within(&mut split_vector, len, rungs, &mut edge_vector);
-            prop_assert_eq!(counts, scalar.split_within(&mut split_scalar, len, rungs, &mut edge_scalar));
-            prop_assert_eq!(bits(&split_vector[..counts.0]), bits(&split_scalar[..counts.0]));
-            prop_assert_eq!(bits(&edge_vector[..counts.1]), bits(&edge_scalar[..counts.1]));
+            // Two rungs, and one (nothing between): the values up to it kept.
+            for rungs in [(threshold / 400.0, threshold / 200.0), (threshold / 200.0, threshold / 200.0)] {
+                let (mut split_vector, mut split_scalar) = (xs.clone(), xs.clone());
+                let (mut edge_vector, mut edge_scalar) = (Vec::new(), Vec::new());
+                let counts = vector.split_within(&mut split_vector, len, rungs, &mut edge_vector);
+                prop_assert_eq!(counts, scalar.split_within(&mut split_scalar, len, rungs, &mut edge_scalar));
+                prop_assert_eq!(bits(&split_vector[..counts.0]), bits(&split_scalar[..counts.0]));
+                prop_assert_eq!(bits(&edge_vector[..counts.1]), bits(&edge_scalar[..counts.1]));
+            }
             let positive: Vec<f32> = xs.iter().map(|x| x.abs()).collect();
             for values in [&positive[..], &positive[..len]] {
                 prop_assert_eq!(vector.sum_scaled_roots(values, len, scale), scalar.sum_scaled_roots(values, len, scale));
