@@ -1,13 +1,17 @@
-//! Hash sharding of points: a record of each point that takes part is
-//! scattered, in parallel, into [`SHARDS`] shards by a hash of its key, each
-//! shard holding its records in point order. Work per shard (deduplication,
-//! voxel accumulation) then runs in parallel on small, cache-resident hash
-//! tables, and gives the same answer for any thread count.
+//! Sharding of points: a record of each point that takes part is scattered,
+//! in parallel, into [`SHARDS`] shards (by a hash of its key, or by a run of
+//! a dense grid's cells), each shard holding its records in point order. Work
+//! per shard (deduplication, voxel accumulation) then runs in parallel on
+//! small, cache-resident tables, and gives the same answer for any thread
+//! count.
+
+use bytemuck::Zeroable;
 
 use crate::parallel;
 use crate::simd::{self, Kernel};
 
-const SHARD_BITS: u32 = 8;
+/// Bits of a shard number.
+pub(crate) const SHARD_BITS: u32 = 8;
 
 /// Number of shards.
 pub(crate) const SHARDS: usize = 1 << SHARD_BITS;
@@ -19,15 +23,33 @@ pub(crate) const SKIPPED: u16 = SHARDS as u16;
 /// compiler unrolls and vectorises.
 const BLOCK_LEN: usize = 16;
 
-/// The shard of each item: below [`SHARDS`], or [`SKIPPED`]. Cheap and
-/// branch-free, so that a block of them vectorises; implementations mark
-/// [`ShardOf::shard`] `#[inline(always)]`.
+/// Where an item goes: its shard, below [`SHARDS`] or [`SKIPPED`], and a
+/// key that the work on the shard may use (a voxel's cell among the shard's
+/// run of a dense grid), handed to the record of the item.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct Place {
+    /// The item's shard.
+    pub(crate) shard: u16,
+    /// What the shard's work knows the item by, if anything.
+    pub(crate) key: u16,
+}
+
+impl Place {
+    /// Shard `shard`, no key.
+    #[inline(always)]
+    pub(crate) fn shard(shard: u16) -> Self {
+        Place { shard, key: 0 }
+    }
+}
+
+/// The place of each item. Cheap and branch-free, so that a block of them
+/// vectorises; implementations mark [`ShardOf::place`] `#[inline(always)]`.
 pub(crate) trait ShardOf: Sync {
     /// The item sharded.
     type Item: Sync;
 
-    /// The shard of `item`, usually [`shard_of_words`] of its key.
-    fn shard(&self, item: &Self::Item) -> u16;
+    /// The place of `item`, usually in the shard [`shard_of_words`] of its key.
+    fn place(&self, item: &Self::Item) -> Place;
 }
 
 /// The shard of a key of three 32-bit words: the top bits of a sum of
@@ -58,108 +80,112 @@ pub(crate) fn table_hasher() -> foldhash::fast::FixedState {
     foldhash::fast::FixedState::with_seed(0x5eed)
 }
 
-/// Records of items grouped by shard: per work unit, one list sorted by
-/// shard (stable, so in item order within a shard). A record carries what the
-/// work per shard needs (an index, a position), so that work reads its shard
-/// in order instead of gathering from the whole cloud.
+/// Records of items grouped by shard: per work unit, one run of the
+/// records sorted by shard (stable, so in item order within a shard). A
+/// record carries what the work per shard needs (an index, a position), so
+/// that work reads its shard in order instead of gathering from the whole
+/// cloud.
 pub(crate) struct Shards<R> {
-    units: Vec<Unit<R>>,
-}
-
-/// One work unit's records, shard `s` at `records[starts[s]..starts[s + 1]]`.
-struct Unit<R> {
+    /// Every unit's run, one after the other, in a single allocation:
+    /// freed and asked for again at the same size, it is handed back by
+    /// the allocator without being returned to the system, so that calls
+    /// after the first do not fault its pages in again.
     records: Vec<R>,
-    starts: Vec<usize>,
+    /// Per work unit, where shard `s` is: `records[starts[s]..starts[s + 1]]`.
+    units: Vec<Vec<usize>>,
 }
 
-impl<R: Copy + Send + Sync> Shards<R> {
-    /// Scatters `record(index, item)` of every item whose shard is not
-    /// [`SKIPPED`]. Two passes over each work unit: the shards (vectorised)
-    /// and their histogram, then each record written to its place in the
-    /// unit's one list (a counting sort; one allocation per unit, which
-    /// stays in cache while it fills, costs half as much as a list per shard).
+impl<R: Copy + Send + Sync + Zeroable> Shards<R> {
+    /// Scatters `record(index, item, key)` of every item whose shard is
+    /// not [`SKIPPED`], `key` from its [`Place`]. Two passes over each work
+    /// unit: the places (vectorised) and a histogram of their shards, then
+    /// each record written to its place in the unit's run (a counting sort).
     pub(crate) fn scatter<S, F>(items: &[S::Item], shard_of: &S, record: F) -> Self
     where
         S: ShardOf,
-        F: Fn(usize, &S::Item) -> R + Sync + Send,
+        F: Fn(usize, &S::Item, u16) -> R + Sync + Send,
     {
-        let units = parallel::map_chunks(items, |chunk_index, chunk| {
+        // One slot per item, skipped or not, so that each unit's run starts
+        // at its first item.
+        let mut records: Vec<R> = bytemuck::zeroed_vec(items.len());
+        let units = parallel::map_chunks_mut(&mut records, |chunk_index, run| {
             let start = chunk_index * parallel::CHUNK_LEN;
-            let shards = simd::dispatch(ChunkShards { shard_of, chunk });
+            let chunk = &items[start..start + run.len()];
+            let places = simd::dispatch(ChunkPlaces { shard_of, chunk });
             // Shard `s` is counted at `starts[s + 2]` (skipped items at the
             // very end), so that after the running sum `starts[s + 1]` is
             // where shard `s` begins.
             let mut starts = vec![0; SHARDS + 3];
-            for &shard in &shards {
-                starts[usize::from(shard) + 2] += 1;
+            for place in &places {
+                starts[usize::from(place.shard) + 2] += 1;
             }
             for shard in 2..SHARDS + 2 {
                 starts[shard] += starts[shard - 1];
             }
             // `starts[s + 1]` moves up to where shard `s` ends as its
             // records go in, which is where shard `s + 1` begins.
-            let taken = starts[SHARDS + 1];
-            let Some(first) = shards.iter().position(|&shard| shard != SKIPPED) else {
-                return Unit {
-                    records: Vec::new(),
-                    starts: vec![0; SHARDS + 1],
-                };
-            };
-            let mut records = vec![record(start + first, &chunk[first]); taken];
-            for (offset, (item, &shard)) in chunk.iter().zip(&shards).enumerate().skip(first) {
-                if shard != SKIPPED {
-                    let next = &mut starts[usize::from(shard) + 1];
-                    records[*next] = record(start + offset, item);
+            for (offset, (item, place)) in chunk.iter().zip(&places).enumerate() {
+                if place.shard != SKIPPED {
+                    let next = &mut starts[usize::from(place.shard) + 1];
+                    run[*next] = record(start + offset, item, place.key);
                     *next += 1;
                 }
             }
             starts.truncate(SHARDS + 1);
-            Unit { records, starts }
+            starts.iter_mut().for_each(|place| *place += start);
+            starts
         });
-        Shards { units }
+        Shards { records, units }
     }
 
     /// Number of records in shard `shard`.
     pub(crate) fn len(&self, shard: usize) -> usize {
-        self.lists(shard).map(<[R]>::len).sum()
-    }
-
-    /// The records of shard `shard` in the order of their items, one slice
-    /// per work unit.
-    pub(crate) fn lists(&self, shard: usize) -> impl Iterator<Item = &[R]> + '_ {
         self.units
             .iter()
-            .map(move |unit| &unit.records[unit.starts[shard]..unit.starts[shard + 1]])
+            .map(|starts| starts[shard + 1] - starts[shard])
+            .sum()
+    }
+
+    /// The records of shard `shard` in the order of their items, one run per
+    /// work unit, each with the index of the unit's first item
+    /// (a multiple of [`parallel::CHUNK_LEN`]).
+    pub(crate) fn runs(&self, shard: usize) -> impl Iterator<Item = (usize, &[R])> + '_ {
+        self.units.iter().enumerate().map(move |(unit, starts)| {
+            (
+                unit * parallel::CHUNK_LEN,
+                &self.records[starts[shard]..starts[shard + 1]],
+            )
+        })
     }
 
     /// The records of shard `shard`, in the order of their items.
     pub(crate) fn records(&self, shard: usize) -> impl Iterator<Item = &R> + '_ {
-        self.lists(shard).flatten()
+        self.runs(shard).flat_map(|(_, run)| run)
     }
 }
 
-/// The shard of every item of one work unit.
-struct ChunkShards<'a, S: ShardOf> {
+/// The place of every item of one work unit.
+struct ChunkPlaces<'a, S: ShardOf> {
     shard_of: &'a S,
     chunk: &'a [S::Item],
 }
 
-impl<S: ShardOf> Kernel for ChunkShards<'_, S> {
-    type Output = Vec<u16>;
+impl<S: ShardOf> Kernel for ChunkPlaces<'_, S> {
+    type Output = Vec<Place>;
 
     #[inline(always)]
-    fn run(self) -> Vec<u16> {
-        let mut shards = Vec::with_capacity(self.chunk.len());
+    fn run(self) -> Vec<Place> {
+        let mut places = Vec::with_capacity(self.chunk.len());
         let (blocks, tail) = self.chunk.as_chunks::<BLOCK_LEN>();
         for block in blocks {
-            let mut block_shards = [0; BLOCK_LEN];
-            for (shard, item) in block_shards.iter_mut().zip(block) {
-                *shard = self.shard_of.shard(item);
+            let mut block_places = [Place::default(); BLOCK_LEN];
+            for (place, item) in block_places.iter_mut().zip(block) {
+                *place = self.shard_of.place(item);
             }
-            shards.extend_from_slice(&block_shards);
+            places.extend_from_slice(&block_places);
         }
-        shards.extend(tail.iter().map(|item| self.shard_of.shard(item)));
-        shards
+        places.extend(tail.iter().map(|item| self.shard_of.place(item)));
+        places
     }
 }
 
@@ -174,11 +200,14 @@ mod tests {
         type Item = u32;
 
         #[inline(always)]
-        fn shard(&self, item: &u32) -> u16 {
+        fn place(&self, item: &u32) -> Place {
             if *item == 0 {
-                SKIPPED
+                Place::shard(SKIPPED)
             } else {
-                shard_of_words([*item, 0, 0])
+                Place {
+                    shard: shard_of_words([*item, 0, 0]),
+                    key: (*item % 7) as u16,
+                }
             }
         }
     }
@@ -188,15 +217,24 @@ mod tests {
         let items: Vec<u32> = (0..parallel::CHUNK_LEN as u32 * 2 + 37)
             .map(|i| i % 5000)
             .collect();
-        let shards = Shards::scatter(&items, &ByValue, |index, &value| (index, value));
+        let shards = Shards::scatter(&items, &ByValue, |index, &value, key| {
+            [index as u32, value, u32::from(key)]
+        });
         let mut total = 0;
         for shard in 0..SHARDS {
             let records: Vec<_> = shards.records(shard).copied().collect();
             assert_eq!(records.len(), shards.len(shard));
-            assert!(records.windows(2).all(|pair| pair[0].0 < pair[1].0));
-            assert!(records.iter().all(|&(index, value)| {
-                items[index] == value && usize::from(ByValue.shard(&value)) == shard
+            assert!(records.windows(2).all(|pair| pair[0][0] < pair[1][0]));
+            assert!(records.iter().all(|&[index, value, key]| {
+                let place = ByValue.place(&value);
+                items[index as usize] == value
+                    && usize::from(place.shard) == shard
+                    && u32::from(place.key) == key
             }));
+            for (first, run) in shards.runs(shard) {
+                let unit = first..first + parallel::CHUNK_LEN;
+                assert!(run.iter().all(|record| unit.contains(&(record[0] as usize))));
+            }
             total += records.len();
         }
         assert_eq!(total, items.iter().filter(|&&v| v != 0).count());

@@ -12,9 +12,19 @@ use vitreous::{
     filter_point_cloud_using_voxel_downsampling,
 };
 
-/// The voxel centroids by brute force: grid from the minimum corner, groups
-/// ordered by their first point.
-fn reference_voxels(cloud: &PointCloud, size: f64) -> Vec<(usize, [f64; 3], usize)> {
+/// One voxel by brute force: its first point, point count and the f64 sums
+/// of its positions, normals (if any) and colours (if any).
+struct ReferenceVoxel {
+    first: usize,
+    count: usize,
+    position: [f64; 3],
+    normal: [f64; 3],
+    color: [u64; 3],
+}
+
+/// The voxels by brute force: grid from the minimum corner, groups ordered
+/// by their first point.
+fn reference_voxels(cloud: &PointCloud, size: f64) -> Vec<ReferenceVoxel> {
     let positions = cloud.positions();
     let origin: [f64; 3] = [0, 1, 2].map(|a| {
         positions
@@ -22,17 +32,29 @@ fn reference_voxels(cloud: &PointCloud, size: f64) -> Vec<(usize, [f64; 3], usiz
             .map(|p| f64::from(p[a]))
             .fold(f64::INFINITY, f64::min)
     });
-    let mut groups: BTreeMap<[i64; 3], (usize, [f64; 3], usize)> = BTreeMap::new();
+    let mut groups: BTreeMap<[i64; 3], ReferenceVoxel> = BTreeMap::new();
     for (i, p) in positions.iter().enumerate() {
         let key = [0, 1, 2].map(|a| ((f64::from(p[a]) - origin[a]) / size).floor() as i64);
-        let entry = groups.entry(key).or_insert((i, [0.0; 3], 0));
+        let voxel = groups.entry(key).or_insert(ReferenceVoxel {
+            first: i,
+            count: 0,
+            position: [0.0; 3],
+            normal: [0.0; 3],
+            color: [0; 3],
+        });
+        voxel.count += 1;
         for a in 0..3 {
-            entry.1[a] += f64::from(p[a]);
+            voxel.position[a] += f64::from(p[a]);
+            if let Some(normals) = cloud.normals() {
+                voxel.normal[a] += f64::from(normals[i][a]);
+            }
+            if let Some(colors) = cloud.colors() {
+                voxel.color[a] += u64::from(colors[i][a]);
+            }
         }
-        entry.2 += 1;
     }
     let mut voxels: Vec<_> = groups.into_values().collect();
-    voxels.sort_by_key(|v| v.0);
+    voxels.sort_by_key(|v| v.first);
     voxels
 }
 
@@ -44,13 +66,28 @@ proptest! {
         let down = cloud.voxel_downsample(size).unwrap();
         let expected = reference_voxels(&cloud, size);
         prop_assert_eq!(down.len(), expected.len());
-        for (point, (_, sum, count)) in down.positions().iter().zip(&expected) {
-            for a in 0..3 {
-                prop_assert_eq!(point[a], (sum[a] / *count as f64) as f32);
-            }
-        }
         prop_assert_eq!(down.normals().is_some(), cloud.normals().is_some());
         prop_assert_eq!(down.colors().is_some(), cloud.colors().is_some());
+        for (i, voxel) in expected.iter().enumerate() {
+            let count = voxel.count as f64;
+            for a in 0..3 {
+                prop_assert_eq!(down.positions()[i][a], (voxel.position[a] / count) as f32);
+            }
+            if let Some(colors) = down.colors() {
+                let half = voxel.count as u64 / 2;
+                let mean = voxel.color.map(|sum| ((sum + half) / voxel.count as u64) as u8);
+                prop_assert_eq!(colors[i], mean);
+            }
+            if let Some(normals) = down.normals() {
+                let sum = Vector3::from(voxel.normal);
+                let expected = if sum.norm() > 0.0 {
+                    (sum / sum.norm()).cast::<f32>()
+                } else {
+                    cloud.normals().unwrap()[voxel.first]
+                };
+                prop_assert!((normals[i] - expected).norm() <= 1e-6, "voxel {}: {} against {}", i, normals[i], expected);
+            }
+        }
     }
 
     #[test]

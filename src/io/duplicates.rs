@@ -7,7 +7,7 @@ use std::collections::HashSet;
 use nalgebra::Point3;
 
 use crate::parallel;
-use crate::shards::{SHARDS, SKIPPED, ShardOf, Shards, shard_of_words, table_hasher};
+use crate::shards::{Place, SHARDS, SKIPPED, ShardOf, Shards, shard_of_words, table_hasher};
 
 /// The sorted indices of the points (among those for which `considered`
 /// holds) whose position equals that of an earlier considered point.
@@ -18,7 +18,7 @@ where
 {
     // Records hold the index alone (4 bytes a point): at 100M points the
     // memory matters more than gathering each position back.
-    let shards = Shards::scatter(positions, &ByBits(considered), |index, _| index as u32);
+    let shards = Shards::scatter(positions, &ByBits(considered), |index, _, _| index as u32);
     let per_shard = parallel::map_parts((0..SHARDS).collect(), |_, shard| {
         let mut seen = HashSet::with_capacity_and_hasher(shards.len(shard), table_hasher());
         shards
@@ -39,12 +39,12 @@ impl<C: Fn(&Point3<f32>) -> bool + Sync> ShardOf for ByBits<C> {
     type Item = Point3<f32>;
 
     #[inline(always)]
-    fn shard(&self, point: &Point3<f32>) -> u16 {
-        if (self.0)(point) {
+    fn place(&self, point: &Point3<f32>) -> Place {
+        Place::shard(if (self.0)(point) {
             shard_of_words(bits(point))
         } else {
             SKIPPED
-        }
+        })
     }
 }
 

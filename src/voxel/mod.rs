@@ -1,0 +1,226 @@
+//! Voxel-grid downsampling: one point per occupied voxel, at the centroid of
+//! its points. Points are scattered to the crate's shards by voxel (a run of
+//! cells each when the grid is dense enough to number its cells, hashed
+//! voxels otherwise); each shard sums its voxels in f64 in a small
+//! cache-resident table, visiting its points in input order, so every sum is
+//! added in input order whatever the thread count.
+
+mod assembly;
+mod grid;
+mod sums;
+
+use nalgebra::Point3;
+
+use self::assembly::{FinishedShard, assemble};
+use self::grid::{DenseGrid, Grid, INDEX_BITS};
+use self::sums::{Member, SumHashed, sum_dense};
+use crate::bounds::bounding_box;
+use crate::cloud::PointCloud;
+use crate::error::{Error, Result};
+use crate::parallel;
+use crate::shards::{SHARDS, Shards};
+use crate::simd;
+
+/// How the voxels are spread over the shards.
+#[derive(Clone, Copy)]
+enum Layout {
+    /// By runs of numbered cells.
+    Dense(DenseGrid),
+    /// By a hash of each voxel.
+    Hashed(Grid),
+}
+
+impl PointCloud {
+    /// One point per occupied cubic voxel of edge `voxel_size`, at the
+    /// centroid of the voxel's points; colours averaged (rounded to the
+    /// nearest integer), normals averaged and re-normalised (a voxel whose
+    /// normals cancel keeps its first point's normal).
+    ///
+    /// The grid starts at the cloud's minimum corner. Output order is
+    /// deterministic: voxels in the order of their first point in the input.
+    /// Sums are in f64, so centroids are exact to f32 rounding however many
+    /// points a voxel holds. Working memory peaks at about 30 bytes a point
+    /// beyond the cloud (a 20-byte record of each point, then the voxels'
+    /// sums; measured 30.7 at 1M points and 25.8 at 4M on the tabletop scene).
+    ///
+    /// # Errors
+    /// `voxel_size` not finite or `<= 0`, or so small that a voxel index
+    /// along some axis exceeds 2^32; more than 2^32 points; a non-finite position.
+    ///
+    /// ```
+    /// use nalgebra::Point3;
+    /// use vitreous::PointCloud;
+    ///
+    /// let cloud = PointCloud::new(vec![
+    ///     Point3::new(0.1, 0.1, 0.1), Point3::new(5.0, 5.0, 5.0), Point3::new(0.3, 0.1, 0.1),
+    /// ]);
+    /// let down = cloud.voxel_downsample(1.0)?;
+    /// assert_eq!(down.len(), 2);
+    /// assert!((down.positions()[0].x - 0.2).abs() < 1e-6);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn voxel_downsample(&self, voxel_size: f64) -> Result<PointCloud> {
+        if !(voxel_size.is_finite() && voxel_size > 0.0) {
+            return Err(Error::parameter(
+                "voxel_size",
+                format!("must be finite and > 0, got {voxel_size}"),
+            ));
+        }
+        let positions = self.positions();
+        if positions.is_empty() {
+            return Ok(self.clone());
+        }
+        let (origin, corner) = bounding_box(positions)?;
+        let grid = Grid::new(origin, voxel_size);
+        let last = [0, 1, 2].map(|axis| grid.index(axis, corner[axis]));
+        if let Some(axis) = (0..3).find(|&axis| last[axis] >= (1u64 << INDEX_BITS) as f64) {
+            return Err(Error::parameter(
+                "voxel_size",
+                format!(
+                    "{voxel_size} is too small for the cloud's extent of {} along {}: more than 2^{INDEX_BITS} voxels",
+                    corner[axis] - origin[axis],
+                    ["x", "y", "z"][axis]
+                ),
+            ));
+        }
+        if positions.len() > u32::MAX as usize {
+            return Err(Error::parameter(
+                "point_cloud",
+                format!(
+                    "has {} points; voxel downsampling takes at most 2^32",
+                    positions.len()
+                ),
+            ));
+        }
+        let last = last.map(|index| index as u32);
+        let layout = DenseGrid::new(grid, last, positions.len()).map_or(Layout::Hashed(grid), Layout::Dense);
+        Ok(assemble(&self.voxels(layout), positions.len()))
+    }
+
+    /// Every shard's voxels, finished.
+    fn voxels(&self, layout: Layout) -> Vec<FinishedShard> {
+        let (positions, normals, colors) = (self.positions(), self.normals(), self.colors());
+        let member = |index, &position: &Point3<f32>, cell| {
+            Member::new(
+                index,
+                position,
+                colors.map_or([0; 3], |colors| colors[index]),
+                cell,
+            )
+        };
+        match layout {
+            Layout::Dense(grid) => {
+                let members = Shards::scatter(positions, &grid, member);
+                parallel::map_parts((0..SHARDS).collect(), |_, shard| {
+                    sum_dense(&members, shard, &grid, normals).finish(colors.is_some())
+                })
+            }
+            Layout::Hashed(grid) => {
+                let members = Shards::scatter(positions, &grid, member);
+                parallel::map_parts((0..SHARDS).collect(), |_, shard| {
+                    simd::dispatch(SumHashed {
+                        grid: &grid,
+                        members: &members,
+                        shard,
+                        normals,
+                    })
+                    .finish(colors.is_some())
+                })
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::Vector3;
+    use proptest::prelude::*;
+
+    use super::*;
+
+    /// A cloud of `positions` with normals (some voxels' cancelling) and
+    /// colours.
+    fn attributed(positions: Vec<[f32; 3]>) -> PointCloud {
+        let n = positions.len();
+        let normals = (0..n)
+            .map(|i| Vector3::new(if i % 2 == 0 { 1.0 } else { -1.0 }, 0.0, (i % 3) as f32))
+            .collect();
+        let colors = (0..n).map(|i| [(i * 37) as u8, (i * 11) as u8, 255]).collect();
+        PointCloud::from_parts(
+            positions.into_iter().map(Point3::from).collect(),
+            Some(normals),
+            Some(colors),
+        )
+        .unwrap()
+    }
+
+    /// Both layouts of the same cloud and grid, when the dense one applies.
+    fn both_layouts(cloud: &PointCloud, voxel_size: f64) -> Option<[PointCloud; 2]> {
+        let (origin, corner) = bounding_box(cloud.positions()).unwrap();
+        let grid = Grid::new(origin, voxel_size);
+        let last = [0, 1, 2].map(|axis| grid.index(axis, corner[axis]) as u32);
+        let dense = DenseGrid::new(grid, last, usize::MAX)?;
+        let len = cloud.len();
+        Some([
+            assemble(&cloud.voxels(Layout::Dense(dense)), len),
+            assemble(&cloud.voxels(Layout::Hashed(grid)), len),
+        ])
+    }
+
+    /// The bits of every position, normal and colour.
+    fn bits(cloud: &PointCloud) -> Vec<u32> {
+        let positions = cloud
+            .positions()
+            .iter()
+            .flat_map(|p| p.coords.iter().map(|v| v.to_bits()));
+        let normals = cloud
+            .normals()
+            .unwrap()
+            .iter()
+            .flat_map(|n| n.iter().map(|v| v.to_bits()));
+        let colors = cloud.colors().unwrap().iter().flat_map(|c| c.map(u32::from));
+        positions.chain(normals).chain(colors).collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        #[test]
+        fn dense_and_hashed_layouts_give_the_same_bytes(
+            positions in prop::collection::vec(prop::array::uniform3(-20.0f32..20.0), 1..400),
+            voxel_size in 0.3f64..8.0,
+        ) {
+            let cloud = attributed(positions);
+            let [dense, hashed] = both_layouts(&cloud, voxel_size).expect("at most 134^3 cells");
+            prop_assert_eq!(bits(&dense), bits(&hashed));
+        }
+    }
+
+    #[test]
+    fn the_layouts_agree_across_work_units_and_shards() {
+        let scene = crate::synthetic::tabletop_cans(3 * parallel::CHUNK_LEN + 99, 4);
+        for voxel_size in [4.0, 25.0] {
+            let [dense, hashed] = both_layouts(&scene, voxel_size).unwrap();
+            assert_eq!(dense.positions(), hashed.positions());
+            assert_eq!(dense.colors(), hashed.colors());
+        }
+    }
+
+    #[test]
+    fn colour_sums_do_not_overflow_in_a_voxel_of_billions_of_points() {
+        let count = u32::MAX;
+        let sums = sums::ShardSums {
+            voxels: vec![sums::Voxel {
+                first: 0,
+                count,
+                position: Vector3::from_element(f64::from(count)),
+                color: [255 * u64::from(count), 0, 128 * u64::from(count)],
+            }],
+            normal_sums: Vec::new(),
+            normals: None,
+        };
+        let finished = assemble(&[sums.finish(true)], 1);
+        assert_eq!(finished.colors().unwrap(), &[[255, 0, 128]]);
+        assert_eq!(finished.positions(), &[Point3::new(1.0, 1.0, 1.0)]);
+    }
+}
