@@ -5,6 +5,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::sums::ShardSums;
 use crate::cloud::PointCloud;
+use crate::parallel;
 
 /// One shard's voxels, finished: their first points and output attributes,
 /// in the order of their first points.
@@ -42,8 +43,14 @@ impl ShardSums<'_> {
                 voxels
                     .iter()
                     .map(|voxel| {
-                        let count = u64::from(voxel.count);
-                        voxel.color.map(|sum| ((sum + count / 2) / count) as u8)
+                        // Exact in f64: the sums stay below 2^40, and a mean
+                        // that is not whole is at least 1 / count (2^-32)
+                        // from the next whole number, far more than the
+                        // division's rounding.
+                        let count = f64::from(voxel.count);
+                        voxel
+                            .color
+                            .map(|sum| ((sum as f64 + (count / 2.0).floor()) / count) as u8)
                     })
                     .collect()
             }),
@@ -52,41 +59,107 @@ impl ShardSums<'_> {
 }
 
 /// The cloud of every shard's voxels, each at its rank among all the
-/// voxels' first points (of a cloud of `len` points), read off a bitmap of
-/// them.
+/// voxels' first points (of a cloud of `len` points). The first points are
+/// split by work unit of the input: a unit's voxels take a run of the
+/// output, and are ranked, in parallel, in a bitmap of the unit's points.
 pub(super) fn assemble(shards: &[FinishedShard], len: usize) -> PointCloud {
-    let mut firsts = vec![0u64; len.div_ceil(64)];
-    for &first in shards.iter().flat_map(|shard| &shard.firsts) {
-        firsts[first as usize / 64] |= 1 << (first % 64);
-    }
-    let mut before = Vec::with_capacity(firsts.len());
-    let mut total = 0;
-    for word in &firsts {
-        before.push(total);
-        total += word.count_ones() as usize;
-    }
-    let has_normals = shards.iter().any(|shard| shard.normals.is_some());
-    let has_colors = shards.iter().any(|shard| shard.colors.is_some());
+    let units = parallel::ranges(len, parallel::CHUNK_LEN);
+    // `cuts[shard][unit]`: where the shard's voxels whose first point is in
+    // the unit begin; the last one is the shard's number of voxels.
+    let cuts: Vec<Vec<usize>> = parallel::map_collect(shards, |shard| {
+        let mut cuts: Vec<usize> = units
+            .iter()
+            .map(|unit| {
+                shard
+                    .firsts
+                    .partition_point(|&first| (first as usize) < unit.start)
+            })
+            .collect();
+        cuts.push(shard.firsts.len());
+        cuts
+    });
+    let lens: Vec<usize> = (0..units.len())
+        .map(|unit| cuts.iter().map(|cuts| cuts[unit + 1] - cuts[unit]).sum())
+        .collect();
+    let total = lens.iter().sum();
+    let with_normals = shards.iter().any(|shard| shard.normals.is_some());
+    let with_colors = shards.iter().any(|shard| shard.colors.is_some());
     let mut positions = vec![Point3::origin(); total];
-    let mut normals = vec![Vector3::zeros(); if has_normals { total } else { 0 }];
-    let mut colors = vec![[0; 3]; if has_colors { total } else { 0 }];
-    for shard in shards {
-        for (voxel, &first) in shard.firsts.iter().enumerate() {
-            let (word, bit) = (first as usize / 64, first % 64);
-            let rank = before[word] + (firsts[word] & ((1 << bit) - 1)).count_ones() as usize;
-            positions[rank] = shard.positions[voxel];
-            if let Some(shard_normals) = &shard.normals {
-                normals[rank] = shard_normals[voxel];
+    let mut normals = with_normals.then(|| vec![Vector3::zeros(); total]);
+    let mut colors = with_colors.then(|| vec![[0; 3]; total]);
+    let runs = split(&mut positions, &lens)
+        .into_iter()
+        .zip(split_optional(normals.as_deref_mut(), &lens))
+        .zip(split_optional(colors.as_deref_mut(), &lens))
+        .map(|((positions, normals), colors)| Run {
+            positions,
+            normals,
+            colors,
+        })
+        .collect();
+    parallel::map_parts(runs, |unit, mut run| {
+        run.fill(shards, &cuts, unit, units[unit].start);
+    });
+    PointCloud::from_parts(positions, normals, colors).expect("one attribute per voxel")
+}
+
+/// `values` cut into consecutive runs of `lens`.
+fn split<'a, T>(mut values: &'a mut [T], lens: &[usize]) -> Vec<&'a mut [T]> {
+    lens.iter()
+        .map(|&len| {
+            let (run, rest) = std::mem::take(&mut values).split_at_mut(len);
+            values = rest;
+            run
+        })
+        .collect()
+}
+
+/// [`split`] of `values` if there are any, `None` for each run otherwise.
+fn split_optional<'a, T>(values: Option<&'a mut [T]>, lens: &[usize]) -> Vec<Option<&'a mut [T]>> {
+    match values {
+        Some(values) => split(values, lens).into_iter().map(Some).collect(),
+        None => lens.iter().map(|_| None).collect(),
+    }
+}
+
+/// The output's run for the voxels whose first points are in one work unit.
+struct Run<'a> {
+    positions: &'a mut [Point3<f32>],
+    normals: Option<&'a mut [Vector3<f32>]>,
+    colors: Option<&'a mut [[u8; 3]]>,
+}
+
+impl Run<'_> {
+    /// Places every shard's voxels whose first point is in unit `unit` (its
+    /// first point at `start`) at their rank among those first points.
+    fn fill(&mut self, shards: &[FinishedShard], cuts: &[Vec<usize>], unit: usize, start: usize) {
+        let in_unit = |shard: usize| cuts[shard][unit]..cuts[shard][unit + 1];
+        let mut firsts = vec![0u64; parallel::CHUNK_LEN / 64];
+        for (index, shard) in shards.iter().enumerate() {
+            for &first in &shard.firsts[in_unit(index)] {
+                let offset = first as usize - start;
+                firsts[offset / 64] |= 1 << (offset % 64);
             }
-            if let Some(shard_colors) = &shard.colors {
-                colors[rank] = shard_colors[voxel];
+        }
+        let mut before = Vec::with_capacity(firsts.len());
+        let mut total = 0;
+        for word in &firsts {
+            before.push(total);
+            total += word.count_ones() as usize;
+        }
+        for (index, shard) in shards.iter().enumerate() {
+            for voxel in in_unit(index) {
+                let offset = shard.firsts[voxel] as usize - start;
+                let (word, bit) = (offset / 64, offset % 64);
+                let rank = before[word] + (firsts[word] & ((1 << bit) - 1)).count_ones() as usize;
+                self.positions[rank] = shard.positions[voxel];
+                if let (Some(normals), Some(shard_normals)) = (&mut self.normals, &shard.normals) {
+                    normals[rank] = shard_normals[voxel];
+                }
+                if let (Some(colors), Some(shard_colors)) = (&mut self.colors, &shard.colors) {
+                    colors[rank] = shard_colors[voxel];
+                }
             }
         }
     }
-    PointCloud::from_parts(
-        positions,
-        has_normals.then_some(normals),
-        has_colors.then_some(colors),
-    )
-    .expect("one attribute per voxel")
 }
