@@ -116,6 +116,27 @@ proptest! {
     }
 }
 
+/// Voxels against brute force on a cloud of several work units (the output
+/// is put together unit by unit), for a dense grid (8 mm: about 300k cells,
+/// under 8 a point) and a hashed one (0.7 mm: about 4e8 cells).
+#[test]
+fn voxels_of_a_large_scene_match_brute_force() {
+    let scene = vitreous::synthetic::tabletop_cans(150_000, 9);
+    for size in [8.0, 0.7] {
+        let down = scene.voxel_downsample(size).unwrap();
+        let expected = reference_voxels(&scene, size);
+        assert_eq!(down.len(), expected.len(), "voxel {size}");
+        for (i, voxel) in expected.iter().enumerate() {
+            let count = voxel.count as f64;
+            let centroid = voxel.position.map(|sum| (sum / count) as f32);
+            assert_eq!(down.positions()[i], Point3::from(centroid), "voxel {size}, {i}");
+            let half = voxel.count as u64 / 2;
+            let mean = voxel.color.map(|sum| ((sum + half) / voxel.count as u64) as u8);
+            assert_eq!(down.colors().unwrap()[i], mean, "voxel {size}, {i}");
+        }
+    }
+}
+
 #[test]
 fn voxel_attributes_are_averaged() {
     let cloud = PointCloud::from_parts(
