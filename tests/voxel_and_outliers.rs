@@ -163,10 +163,13 @@ fn voxel_attributes_are_averaged() {
 #[test]
 fn voxel_downsampling_is_identical_for_one_and_two_threads() {
     let scene = vitreous::synthetic::engine_parts(300_000, 6);
-    let one = with_threads(1, || scene.voxel_downsample(3.0).unwrap());
-    let two = with_threads(2, || scene.voxel_downsample(3.0).unwrap());
-    assert_eq!(cloud_bytes(&one), cloud_bytes(&two));
-    assert!(one.len() < scene.len() / 5);
+    // 3 mm: a dense grid of about 7e5 cells; 0.4 mm: a hashed one of 3e8.
+    for (size, at_most) in [(3.0, scene.len() / 5), (0.4, scene.len())] {
+        let one = with_threads(1, || scene.voxel_downsample(size).unwrap());
+        let two = with_threads(2, || scene.voxel_downsample(size).unwrap());
+        assert_eq!(cloud_bytes(&one), cloud_bytes(&two), "voxel {size}");
+        assert!(one.len() < at_most, "voxel {size}: {} voxels", one.len());
+    }
 }
 
 #[test]
