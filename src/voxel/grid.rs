@@ -83,10 +83,12 @@ impl DenseGrid {
             .next_power_of_two()
             .trailing_zeros()
             .saturating_sub(SHARD_BITS);
-        (cells <= DENSE_CELLS_PER_POINT * len as u64 && shift <= DENSE_SHARD_BITS).then(|| DenseGrid {
-            grid,
-            strides: [(y * z) as u32, z as u32],
-            shift,
+        (cells <= DENSE_CELLS_PER_POINT.saturating_mul(len as u64) && shift <= DENSE_SHARD_BITS).then(|| {
+            DenseGrid {
+                grid,
+                strides: [(y * z) as u32, z as u32],
+                shift,
+            }
         })
     }
 
