@@ -87,9 +87,10 @@ pub(crate) fn table_hasher() -> foldhash::fast::FixedState {
 /// cloud.
 pub(crate) struct Shards<R> {
     /// Every unit's run, one after the other, in a single allocation:
-    /// freed and asked for again at the same size, it is handed back by
-    /// the allocator without being returned to the system, so that calls
-    /// after the first do not fault its pages in again.
+    /// freed and asked for again at the same size, glibc's allocator hands
+    /// it back without having returned it to the system, so that calls after
+    /// the first do not fault its pages in again (one allocation per unit
+    /// was trimmed away and faulted in on every call).
     records: Vec<R>,
     /// Per work unit, where shard `s` is: `records[starts[s]..starts[s + 1]]`.
     units: Vec<Vec<usize>>,
