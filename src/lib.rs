@@ -89,6 +89,7 @@
 mod bounds;
 mod centroid;
 mod cloud;
+mod cloud_buffers;
 mod error;
 mod fill;
 #[cfg(any(feature = "render", feature = "rerun"))]

@@ -7,8 +7,8 @@
 //! fewer, so every value up to it is among the k + 1 nearest and only the
 //! few between the two are selected from. The roots are summed in fixed
 //! point, exactly, so the mean does not depend on the order the candidates
-//! came in. Sorting a few dozen values per point
-//! took longer than measuring all the distances.
+//! came in. Sorting a few dozen values per point took longer than measuring
+//! all the distances.
 
 use crate::near_candidates::Candidates;
 use crate::wide::Wide;

@@ -6,8 +6,9 @@
 //! coarser grid of whole cells sized for the points still pending (isolated
 //! ones) answers those, widening its search while few remain; a `kiddo` k-d
 //! tree answers whatever is left (clouds of very uneven density). Every
-//! path measures the same f32 distances and sums them the same way ([`nearest_mean::mean_root`]), so a point's mean does not
-//! depend on which path found it, and none depends on the thread count.
+//! path measures the same f32 distances and sums them the same way
+//! ([`nearest_mean::mean_root`]), so a point's mean does not depend on which
+//! path found it, and none depends on the thread count.
 
 use std::num::NonZeroUsize;
 

@@ -1,9 +1,8 @@
 //! The k-nearest search's inner loops (measuring, counting, packing and
 //! summing roots), with AVX-512 where this CPU has it (found at run time,
-//! called through `pulp`'s safe wrappers) and a scalar twin elsewhere.
-//! Each pair does the same f32 and f64 operations in
-//! the same order, with no fused multiply-add, so both give the same bytes;
-//! the tests compare them.
+//! called through `pulp`'s safe wrappers) and a scalar twin elsewhere. Each
+//! pair does the same f32 and f64 operations in the same order, with no
+//! fused multiply-add, so both give the same bytes; the tests compare them.
 
 /// f32 lanes of a vector.
 pub(crate) const LANES: usize = 16;

@@ -5,8 +5,9 @@
 
 use super::header::{Element, Header, PropertyKind};
 use super::scalar::Scalar;
-use super::vertex::{VertexLayout, VertexSlots};
+use super::vertex::VertexLayout;
 use crate::cloud::PointCloud;
+use crate::cloud_buffers::CloudSlots;
 use crate::parallel;
 
 /// Reads the vertex element `vertex` of an ascii file and checks the shape of
@@ -112,7 +113,7 @@ fn parse_rows(
     element: &Element,
     layout: &VertexLayout,
     first_row: usize,
-    slots: &mut VertexSlots<'_>,
+    slots: &mut CloudSlots<'_>,
 ) -> Result<(), String> {
     let mut values = vec![0.0; element.properties.len()];
     let scalars: Option<Vec<Scalar>> = element

@@ -4,8 +4,9 @@
 
 use super::header::{Element, Format, Header, PropertyKind};
 use super::scalar::Scalar;
-use super::vertex::{ColumnSource, VertexBuffers, VertexLayout, VertexSlots};
+use super::vertex::{ColumnSource, VertexLayout};
 use crate::cloud::PointCloud;
+use crate::cloud_buffers::{CloudBuffers, CloudSlots};
 use crate::parallel::{self, CHUNK_LEN};
 
 /// Reads the vertex element `vertex` of a binary file and checks that every
@@ -161,7 +162,7 @@ pub(crate) fn decode_fixed_rows(
     element: &Element,
     layout: &VertexLayout,
     big_endian: bool,
-    units: Vec<VertexSlots<'_>>,
+    units: Vec<CloudSlots<'_>>,
 ) {
     let stride = element.fixed_row_size().expect("fixed rows hold no lists");
     let mut offsets = Vec::with_capacity(element.properties.len());
@@ -232,7 +233,7 @@ fn decode_walked_rows(
     element: &Element,
     layout: &VertexLayout,
     big_endian: bool,
-    buffers: &mut VertexBuffers,
+    buffers: &mut CloudBuffers,
 ) -> Result<usize, String> {
     let mut slots = buffers.all();
     let mut scalars = Vec::with_capacity(element.properties.len());

@@ -5,8 +5,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::header::{Element, PropertyKind};
 use super::scalar::Scalar;
-use crate::cloud::PointCloud;
-use crate::parallel::CHUNK_LEN;
+use crate::cloud_buffers::{CloudBuffers, CloudSlots};
 
 /// The vertex properties that make up a point (indices into the element's
 /// property list) and their types.
@@ -62,17 +61,13 @@ impl VertexLayout {
     }
 
     /// Empty buffers for `count` points with the attributes this layout has.
-    pub(crate) fn buffers(&self, count: usize) -> VertexBuffers {
-        VertexBuffers {
-            positions: vec![Point3::origin(); count],
-            normals: self.normal.map(|_| vec![Vector3::zeros(); count]),
-            colors: self.color.map(|_| vec![[0; 3]; count]),
-        }
+    pub(crate) fn buffers(&self, count: usize) -> CloudBuffers {
+        CloudBuffers::new(count, self.normal.is_some(), self.color.is_some())
     }
 
     /// Stores point `row` of `slots`, reading property `i` as `value(i)`.
     #[inline]
-    pub(crate) fn store(&self, slots: &mut VertexSlots<'_>, row: usize, value: impl Fn(usize) -> f64) {
+    pub(crate) fn store(&self, slots: &mut CloudSlots<'_>, row: usize, value: impl Fn(usize) -> f64) {
         let [x, y, z] = self.position.map(|(index, _)| value(index) as f32);
         slots.positions[row] = Point3::new(x, y, z);
         if let (Some(normals), Some(normal)) = (slots.normals.as_deref_mut(), self.normal) {
@@ -94,7 +89,7 @@ pub(crate) trait ColumnSource {
 
 impl VertexLayout {
     /// Stores every row of `slots` from `source`, one attribute column at a time.
-    pub(crate) fn store_columns(&self, slots: &mut VertexSlots<'_>, source: &impl ColumnSource) {
+    pub(crate) fn store_columns(&self, slots: &mut CloudSlots<'_>, source: &impl ColumnSource) {
         for (axis, &(index, scalar)) in self.position.iter().enumerate() {
             source.for_each_value(index, scalar, |row, value| {
                 slots.positions[row][axis] = value as f32
@@ -127,78 +122,6 @@ fn color_channel(value: f64, scalar: Scalar) -> u8 {
     // Clamped to [0, 255], adding one half and truncating rounds half up;
     // NaN stays NaN through the clamp and casts to 0.
     (scaled.clamp(0.0, 255.0) + 0.5) as u8
-}
-
-/// The first `length` entries of an optional slice, leaving the rest in place.
-fn split_off<'a, T>(rest: &mut Option<&'a mut [T]>, length: usize) -> Option<&'a mut [T]> {
-    let (head, tail) = rest.take()?.split_at_mut(length);
-    *rest = Some(tail);
-    Some(head)
-}
-
-/// The decoded vertex attributes.
-pub(crate) struct VertexBuffers {
-    positions: Vec<Point3<f32>>,
-    normals: Option<Vec<Vector3<f32>>>,
-    colors: Option<Vec<[u8; 3]>>,
-}
-
-/// Mutable views of the rows of one work unit of [`VertexBuffers`].
-pub(crate) struct VertexSlots<'a> {
-    positions: &'a mut [Point3<f32>],
-    normals: Option<&'a mut [Vector3<f32>]>,
-    colors: Option<&'a mut [[u8; 3]]>,
-}
-
-impl VertexSlots<'_> {
-    /// Number of rows in this work unit.
-    pub(crate) fn len(&self) -> usize {
-        self.positions.len()
-    }
-}
-
-impl VertexBuffers {
-    /// Views of consecutive work units of `CHUNK_LEN` rows each.
-    pub(crate) fn chunks(&mut self) -> Vec<VertexSlots<'_>> {
-        let count = self.positions.len();
-        let lengths: Vec<usize> = (0..count.div_ceil(CHUNK_LEN))
-            .map(|unit| CHUNK_LEN.min(count - unit * CHUNK_LEN))
-            .collect();
-        self.split(&lengths)
-    }
-
-    /// Views of consecutive runs of rows of the given lengths (summing to the row count).
-    pub(crate) fn split(&mut self, lengths: &[usize]) -> Vec<VertexSlots<'_>> {
-        let mut positions = &mut self.positions[..];
-        let mut normals = self.normals.as_deref_mut();
-        let mut colors = self.colors.as_deref_mut();
-        let mut views = Vec::with_capacity(lengths.len());
-        for &length in lengths {
-            let (head, tail) = std::mem::take(&mut positions).split_at_mut(length);
-            positions = tail;
-            views.push(VertexSlots {
-                positions: head,
-                normals: split_off(&mut normals, length),
-                colors: split_off(&mut colors, length),
-            });
-        }
-        views
-    }
-
-    /// A single view of every row.
-    pub(crate) fn all(&mut self) -> VertexSlots<'_> {
-        VertexSlots {
-            positions: &mut self.positions,
-            normals: self.normals.as_deref_mut(),
-            colors: self.colors.as_deref_mut(),
-        }
-    }
-
-    /// The cloud these buffers hold.
-    pub(crate) fn into_cloud(self) -> PointCloud {
-        PointCloud::from_parts(self.positions, self.normals, self.colors)
-            .expect("the buffers are allocated with one length")
-    }
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::sums::ShardSums;
 use crate::cloud::PointCloud;
+use crate::cloud_buffers::{CloudBuffers, CloudSlots};
 use crate::parallel;
 
 /// One shard's voxels, finished: their first points and output attributes,
@@ -81,84 +82,50 @@ pub(super) fn assemble(shards: &[FinishedShard], len: usize) -> PointCloud {
     let lens: Vec<usize> = (0..units.len())
         .map(|unit| cuts.iter().map(|cuts| cuts[unit + 1] - cuts[unit]).sum())
         .collect();
-    let total = lens.iter().sum();
     let with_normals = shards.iter().any(|shard| shard.normals.is_some());
     let with_colors = shards.iter().any(|shard| shard.colors.is_some());
-    let mut positions = vec![Point3::origin(); total];
-    let mut normals = with_normals.then(|| vec![Vector3::zeros(); total]);
-    let mut colors = with_colors.then(|| vec![[0; 3]; total]);
-    let runs = split(&mut positions, &lens)
-        .into_iter()
-        .zip(split_optional(normals.as_deref_mut(), &lens))
-        .zip(split_optional(colors.as_deref_mut(), &lens))
-        .map(|((positions, normals), colors)| Run {
-            positions,
-            normals,
-            colors,
-        })
-        .collect();
+    let mut buffers = CloudBuffers::new(lens.iter().sum(), with_normals, with_colors);
+    let runs = buffers.split(&lens);
     parallel::map_parts(runs, |unit, mut run| {
-        run.fill(shards, &cuts, unit, units[unit].start);
+        place_unit(&mut run, shards, &cuts, unit, units[unit].start);
     });
-    PointCloud::from_parts(positions, normals, colors).expect("one attribute per voxel")
+    buffers.into_cloud()
 }
 
-/// `values` cut into consecutive runs of `lens`.
-fn split<'a, T>(mut values: &'a mut [T], lens: &[usize]) -> Vec<&'a mut [T]> {
-    lens.iter()
-        .map(|&len| {
-            let (run, rest) = std::mem::take(&mut values).split_at_mut(len);
-            values = rest;
-            run
-        })
-        .collect()
-}
-
-/// [`split`] of `values` if there are any, `None` for each run otherwise.
-fn split_optional<'a, T>(values: Option<&'a mut [T]>, lens: &[usize]) -> Vec<Option<&'a mut [T]>> {
-    match values {
-        Some(values) => split(values, lens).into_iter().map(Some).collect(),
-        None => lens.iter().map(|_| None).collect(),
+/// Places every shard's voxels whose first point is in unit `unit` (its
+/// first point at `start`) in `run`, at their rank among those first points.
+fn place_unit(
+    run: &mut CloudSlots,
+    shards: &[FinishedShard],
+    cuts: &[Vec<usize>],
+    unit: usize,
+    start: usize,
+) {
+    let in_unit = |shard: usize| cuts[shard][unit]..cuts[shard][unit + 1];
+    let mut firsts = vec![0u64; parallel::CHUNK_LEN / 64];
+    for (index, shard) in shards.iter().enumerate() {
+        for &first in &shard.firsts[in_unit(index)] {
+            let offset = first as usize - start;
+            firsts[offset / 64] |= 1 << (offset % 64);
+        }
     }
-}
-
-/// The output's run for the voxels whose first points are in one work unit.
-struct Run<'a> {
-    positions: &'a mut [Point3<f32>],
-    normals: Option<&'a mut [Vector3<f32>]>,
-    colors: Option<&'a mut [[u8; 3]]>,
-}
-
-impl Run<'_> {
-    /// Places every shard's voxels whose first point is in unit `unit` (its
-    /// first point at `start`) at their rank among those first points.
-    fn fill(&mut self, shards: &[FinishedShard], cuts: &[Vec<usize>], unit: usize, start: usize) {
-        let in_unit = |shard: usize| cuts[shard][unit]..cuts[shard][unit + 1];
-        let mut firsts = vec![0u64; parallel::CHUNK_LEN / 64];
-        for (index, shard) in shards.iter().enumerate() {
-            for &first in &shard.firsts[in_unit(index)] {
-                let offset = first as usize - start;
-                firsts[offset / 64] |= 1 << (offset % 64);
+    let mut before = Vec::with_capacity(firsts.len());
+    let mut total = 0;
+    for word in &firsts {
+        before.push(total);
+        total += word.count_ones() as usize;
+    }
+    for (index, shard) in shards.iter().enumerate() {
+        for voxel in in_unit(index) {
+            let offset = shard.firsts[voxel] as usize - start;
+            let (word, bit) = (offset / 64, offset % 64);
+            let rank = before[word] + (firsts[word] & ((1 << bit) - 1)).count_ones() as usize;
+            run.positions[rank] = shard.positions[voxel];
+            if let (Some(normals), Some(shard_normals)) = (&mut run.normals, &shard.normals) {
+                normals[rank] = shard_normals[voxel];
             }
-        }
-        let mut before = Vec::with_capacity(firsts.len());
-        let mut total = 0;
-        for word in &firsts {
-            before.push(total);
-            total += word.count_ones() as usize;
-        }
-        for (index, shard) in shards.iter().enumerate() {
-            for voxel in in_unit(index) {
-                let offset = shard.firsts[voxel] as usize - start;
-                let (word, bit) = (offset / 64, offset % 64);
-                let rank = before[word] + (firsts[word] & ((1 << bit) - 1)).count_ones() as usize;
-                self.positions[rank] = shard.positions[voxel];
-                if let (Some(normals), Some(shard_normals)) = (&mut self.normals, &shard.normals) {
-                    normals[rank] = shard_normals[voxel];
-                }
-                if let (Some(colors), Some(shard_colors)) = (&mut self.colors, &shard.colors) {
-                    colors[rank] = shard_colors[voxel];
-                }
+            if let (Some(colors), Some(shard_colors)) = (&mut run.colors, &shard.colors) {
+                colors[rank] = shard_colors[voxel];
             }
         }
     }

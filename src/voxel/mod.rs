@@ -13,12 +13,12 @@ use nalgebra::Point3;
 
 use self::assembly::{FinishedShard, assemble};
 use self::grid::{DenseGrid, Grid, INDEX_BITS};
-use self::sums::{Member, SumHashed, sum_dense};
+use self::sums::{Member, ShardSums, SumHashed, sum_dense};
 use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::parallel;
-use crate::shards::{SHARDS, Shards};
+use crate::shards::{SHARDS, ShardOf, Shards};
 use crate::simd;
 
 /// How the voxels are spread over the shards.
@@ -100,35 +100,37 @@ impl PointCloud {
 
     /// Every shard's voxels, finished.
     fn voxels(&self, layout: Layout) -> Vec<FinishedShard> {
-        let (positions, normals, colors) = (self.positions(), self.normals(), self.colors());
-        let member = |index, &position: &Point3<f32>, cell| {
-            Member::new(
-                index,
-                position,
-                colors.map_or([0; 3], |colors| colors[index]),
-                cell,
-            )
-        };
+        let normals = self.normals();
         match layout {
             Layout::Dense(grid) => {
-                let members = Shards::scatter(positions, &grid, member);
-                parallel::map_parts((0..SHARDS).collect(), |_, shard| {
-                    sum_dense(&members, shard, &grid, normals).finish(colors.is_some())
-                })
+                self.sum_shards(&grid, |members, shard| sum_dense(members, shard, &grid, normals))
             }
-            Layout::Hashed(grid) => {
-                let members = Shards::scatter(positions, &grid, member);
-                parallel::map_parts((0..SHARDS).collect(), |_, shard| {
-                    simd::dispatch(SumHashed {
-                        grid: &grid,
-                        members: &members,
-                        shard,
-                        normals,
-                    })
-                    .finish(colors.is_some())
+            Layout::Hashed(grid) => self.sum_shards(&grid, |members, shard| {
+                simd::dispatch(SumHashed {
+                    grid: &grid,
+                    members,
+                    shard,
+                    normals,
                 })
-            }
+            }),
         }
+    }
+
+    /// The points scattered to their shards by `layout`, and each shard's
+    /// voxels summed by `sum` and finished, in parallel.
+    fn sum_shards<'a, S, F>(&'a self, layout: &S, sum: F) -> Vec<FinishedShard>
+    where
+        S: ShardOf<Item = Point3<f32>>,
+        F: Fn(&Shards<Member>, usize) -> ShardSums<'a> + Sync + Send,
+    {
+        let colors = self.colors();
+        let members = Shards::scatter(self.positions(), layout, |index, &position, cell| {
+            let color = colors.map_or([0; 3], |colors| colors[index]);
+            Member::new(index, position, color, cell)
+        });
+        parallel::map_parts((0..SHARDS).collect(), |_, shard| {
+            sum(&members, shard).finish(colors.is_some())
+        })
     }
 }
 

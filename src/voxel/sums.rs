@@ -128,14 +128,15 @@ pub(super) fn sum_dense<'a>(
 
 /// The voxels of one shard of hashed voxels, found in a hash table by their
 /// cells, worked out again a block of members at a time.
-pub(super) struct SumHashed<'a> {
-    pub(super) grid: &'a Grid,
-    pub(super) members: &'a Shards<Member>,
+pub(super) struct SumHashed<'a, 'b> {
+    pub(super) grid: &'b Grid,
+    pub(super) members: &'b Shards<Member>,
     pub(super) shard: usize,
+    /// The cloud's normals, which the sums keep.
     pub(super) normals: Option<&'a [Vector3<f32>]>,
 }
 
-impl<'a> Kernel for SumHashed<'a> {
+impl<'a> Kernel for SumHashed<'a, '_> {
     type Output = ShardSums<'a>;
 
     #[inline(always)]
