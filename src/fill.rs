@@ -1,14 +1,19 @@
 //! Large outputs filled in parallel: element-wise maps run block by block in
 //! vectorised kernels ([`crate::simd`]) across rayon's pool in fixed chunks,
-//! and vectors assembled from pieces of known length.
+//! vectors assembled from pieces of known length, and vectors zeroed unit by
+//! unit just before each unit is written.
 //!
-//! Both write straight into the spare capacity of a new vector, so a 12 MB
-//! result is written once, with neither a zeroing pass nor a copy. That is
+//! All write straight into the spare capacity of a new vector, so a 12 MB
+//! result is written once, with no zeroing pass ahead of the work. That is
 //! the crate's only `unsafe`: a `set_len` once every slot is known written,
-//! by this module's own loops ([`map_into_fresh`]) or through [`Piece`],
-//! whose only way in is a checked, in-order copy ([`fill_pieces`]).
+//! by this module's own loops ([`map_into_fresh`], [`zeroed_in_units`]) or
+//! through [`Piece`], whose only way in is a checked, in-order copy
+//! ([`fill_pieces`]); and, in [`zeroed_in_units`], a unit's slots taken as
+//! initialised once they are zeroed.
 
 use std::mem::MaybeUninit;
+
+use bytemuck::Zeroable;
 
 use crate::parallel::{self, CHUNK_LEN};
 use crate::simd::{self, Kernel};
@@ -87,6 +92,43 @@ where
         out.set_len(total);
     }
     out
+}
+
+/// A vector of `len` values made in parallel, `unit_len` (> 0) at a time:
+/// each unit's task zeroes its slots, then `fill(unit_index, slots)` writes
+/// over them; `fill`'s results in unit order.
+///
+/// Zeroing a unit just before it is filled brings its lines into the core's
+/// cache in one sequential pass, so that scattered writes to the unit (a
+/// counting sort's) then hit the cache. A vector zeroed up front (`calloc`)
+/// has had its lines evicted again by the time they are written, and each
+/// scattered write to a line not yet fetched waits for it: at 1M points the
+/// shards' scatter took 2.5 times as long that way.
+pub(crate) fn zeroed_in_units<T, R, F>(len: usize, unit_len: usize, fill: F) -> (Vec<T>, Vec<R>)
+where
+    T: Zeroable + Send,
+    R: Send,
+    F: Fn(usize, &mut [T]) -> R + Sync + Send,
+{
+    let mut out: Vec<T> = Vec::with_capacity(len);
+    let results = parallel::map_units_mut(&mut out.spare_capacity_mut()[..len], unit_len, |index, slots| {
+        for slot in slots.iter_mut() {
+            slot.write(T::zeroed());
+        }
+        // SAFETY: every slot of the unit was written just above.
+        #[allow(unsafe_code)]
+        let slots = unsafe { slots.assume_init_mut() };
+        fill(index, slots)
+    });
+    // SAFETY: `map_units_mut` hands every unit of the first `len` spare slots
+    // to the closure above exactly once, which zeroes each of its slots
+    // before `fill` may write over them (with values of `T`, through a
+    // `&mut [T]`); a panic in between leaves the length at zero.
+    #[allow(unsafe_code)]
+    unsafe {
+        out.set_len(len);
+    }
+    (out, results)
 }
 
 /// The `parts` one after another in a new vector, copied in parallel.
@@ -279,6 +321,24 @@ mod tests {
     fn parts_are_concatenated_in_order() {
         let parts: [&[u32]; 4] = [&[1, 2], &[], &[3], &[4, 5, 6]];
         assert_eq!(concat(&parts), vec![1, 2, 3, 4, 5, 6]);
+    }
+
+    #[test]
+    fn zeroed_units_are_zero_where_their_fill_does_not_write() {
+        for len in [0, 1, 5, 15, 16, 47] {
+            let (values, results) = zeroed_in_units(len, 5, |unit, slots| {
+                assert!(slots.iter().all(|&value| value == 0u64));
+                slots[0] = unit as u64 + 1;
+                (unit, slots.len())
+            });
+            let units = len.div_ceil(5);
+            let expected: Vec<u64> = (0..len)
+                .map(|i| if i % 5 == 0 { (i / 5) as u64 + 1 } else { 0 })
+                .collect();
+            assert_eq!(values, expected);
+            let lens: Vec<(usize, usize)> = (0..units).map(|unit| (unit, 5.min(len - unit * 5))).collect();
+            assert_eq!(results, lens);
+        }
     }
 
     #[test]

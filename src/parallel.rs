@@ -40,20 +40,32 @@ where
     R: Send,
     F: Fn(usize, &mut [T]) -> R + Sync + Send,
 {
+    map_units_mut(items, CHUNK_LEN, f)
+}
+
+/// `f(unit_index, unit)` over consecutive mutable units of `unit_len` (> 0)
+/// items, the last one shorter, results in unit order: [`map_chunks_mut`]
+/// for work whose units are sized for a cache rather than for the pool.
+pub(crate) fn map_units_mut<T, R, F>(items: &mut [T], unit_len: usize, f: F) -> Vec<R>
+where
+    T: Send,
+    R: Send,
+    F: Fn(usize, &mut [T]) -> R + Sync + Send,
+{
     #[cfg(feature = "rayon")]
     {
         items
-            .par_chunks_mut(CHUNK_LEN)
+            .par_chunks_mut(unit_len)
             .enumerate()
-            .map(|(index, chunk)| f(index, chunk))
+            .map(|(index, unit)| f(index, unit))
             .collect()
     }
     #[cfg(not(feature = "rayon"))]
     {
         items
-            .chunks_mut(CHUNK_LEN)
+            .chunks_mut(unit_len)
             .enumerate()
-            .map(|(index, chunk)| f(index, chunk))
+            .map(|(index, unit)| f(index, unit))
             .collect()
     }
 }

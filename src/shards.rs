@@ -7,7 +7,7 @@
 
 use bytemuck::Zeroable;
 
-use crate::parallel;
+use crate::fill;
 use crate::simd::{self, Kernel};
 
 /// Bits of a shard number.
@@ -22,6 +22,13 @@ pub(crate) const SKIPPED: u16 = SHARDS as u16;
 /// Items whose shards are worked out together: a fixed trip count the
 /// compiler unrolls and vectorises.
 const BLOCK_LEN: usize = 16;
+
+/// Items per work unit of the scatter: few enough that a unit's items, their
+/// places and their records (16k points: 192 + 64 + 320 KB for the voxels)
+/// stay in a core's L2 cache while they are scattered. Measured at 1M points
+/// against units of 64k and 32k items (whose working set outgrows L2), and
+/// 8k (more, shorter runs for the work per shard): 16k was the fastest.
+pub(crate) const UNIT_LEN: usize = 1 << 14;
 
 /// Where an item goes: its shard, below [`SHARDS`] or [`SKIPPED`], and a
 /// key that the work on the shard may use (a voxel's cell among the shard's
@@ -107,10 +114,11 @@ impl<R: Copy + Send + Sync + Zeroable> Shards<R> {
         F: Fn(usize, &S::Item, u16) -> R + Sync + Send,
     {
         // One slot per item, skipped or not, so that each unit's run starts
-        // at its first item.
-        let mut records: Vec<R> = bytemuck::zeroed_vec(items.len());
-        let units = parallel::map_chunks_mut(&mut records, |chunk_index, run| {
-            let start = chunk_index * parallel::CHUNK_LEN;
+        // at its first item; a unit's slots are zeroed by its own task just
+        // before its records are scattered into them (see
+        // `fill::zeroed_in_units`), and skipped items leave zeroes.
+        let (records, units) = fill::zeroed_in_units(items.len(), UNIT_LEN, |unit, run| {
+            let start = unit * UNIT_LEN;
             let chunk = &items[start..start + run.len()];
             let places = simd::dispatch(ChunkPlaces { shard_of, chunk });
             // Shard `s` is counted at `starts[s + 2]` (skipped items at the
@@ -149,14 +157,12 @@ impl<R: Copy + Send + Sync + Zeroable> Shards<R> {
 
     /// The records of shard `shard` in the order of their items, one run per
     /// work unit, each with the index of the unit's first item
-    /// (a multiple of [`parallel::CHUNK_LEN`]).
+    /// (a multiple of [`UNIT_LEN`]).
     pub(crate) fn runs(&self, shard: usize) -> impl Iterator<Item = (usize, &[R])> + '_ {
-        self.units.iter().enumerate().map(move |(unit, starts)| {
-            (
-                unit * parallel::CHUNK_LEN,
-                &self.records[starts[shard]..starts[shard + 1]],
-            )
-        })
+        self.units
+            .iter()
+            .enumerate()
+            .map(move |(unit, starts)| (unit * UNIT_LEN, &self.records[starts[shard]..starts[shard + 1]]))
     }
 
     /// The records of shard `shard`, in the order of their items.
@@ -215,9 +221,7 @@ mod tests {
 
     #[test]
     fn every_record_but_the_skipped_lands_in_its_shard_in_item_order() {
-        let items: Vec<u32> = (0..parallel::CHUNK_LEN as u32 * 2 + 37)
-            .map(|i| i % 5000)
-            .collect();
+        let items: Vec<u32> = (0..UNIT_LEN as u32 * 2 + 37).map(|i| i % 5000).collect();
         let shards = Shards::scatter(&items, &ByValue, |index, &value, key| {
             [index as u32, value, u32::from(key)]
         });
@@ -233,7 +237,7 @@ mod tests {
                     && u32::from(place.key) == key
             }));
             for (first, run) in shards.runs(shard) {
-                let unit = first..first + parallel::CHUNK_LEN;
+                let unit = first..first + UNIT_LEN;
                 assert!(run.iter().all(|record| unit.contains(&(record[0] as usize))));
             }
             total += records.len();

@@ -7,7 +7,6 @@ use hashbrown::HashTable;
 use nalgebra::{Point3, Vector3};
 
 use super::grid::{DenseGrid, Grid};
-use crate::parallel;
 use crate::shards::{self, Shards};
 use crate::simd::Kernel;
 
@@ -16,7 +15,7 @@ use crate::simd::Kernel;
 const BLOCK_LEN: usize = 16;
 
 /// A member's index is its offset within its work unit.
-const _: () = assert!(parallel::CHUNK_LEN <= 1 << 16);
+const _: () = assert!(shards::UNIT_LEN <= 1 << 16);
 
 /// A point as its shard sees it (20 bytes): what the shard needs to sum, so
 /// that it gathers nothing back from the cloud but normals.
@@ -38,7 +37,7 @@ impl Member {
         Member {
             position,
             color,
-            offset: (index % parallel::CHUNK_LEN) as u16,
+            offset: (index % shards::UNIT_LEN) as u16,
             cell,
         }
     }
