@@ -21,6 +21,13 @@ const DENSE_CELLS_PER_POINT: u64 = 8;
 /// voxels in a `u16`, with `u16::MAX` for a cell without one.
 const DENSE_SHARD_BITS: u32 = 15;
 
+/// A dense grid takes 2^6 = 64 of the shards when its shards' tables allow
+/// (2^21 cells or fewer), up to all of them otherwise: each work unit then
+/// holds fewer, longer runs of each shard, to scatter and to sum. Measured
+/// at 1M points against spreading every grid over all 256 shards, in two
+/// alternating runs: 11.7 -> 9.6 and 12.8 -> 11.2 ms (medians of medians).
+const DENSE_TARGET_SHARD_BITS: u32 = 6;
+
 /// The voxel grid: cubes of edge `voxel_size` from the `origin` corner.
 #[derive(Clone, Copy)]
 pub(super) struct Grid {
@@ -75,15 +82,14 @@ impl DenseGrid {
     /// The numbered layout of `grid` over a cloud of `len` points whose
     /// highest voxel along each axis is `last` (each checked to fit a `u32`),
     /// when it has at most [`DENSE_CELLS_PER_POINT`] cells a point and at
-    /// most 2^[`DENSE_SHARD_BITS`] a shard.
+    /// most 2^[`DENSE_SHARD_BITS`] a shard; spread over
+    /// 2^[`DENSE_TARGET_SHARD_BITS`] shards where that allows.
     pub(super) fn new(grid: Grid, last: [u32; 3], len: usize) -> Option<Self> {
         let [x, y, z] = last.map(|index| u64::from(index) + 1);
         let cells = x.checked_mul(y)?.checked_mul(z)?;
-        let shift = cells
-            .next_power_of_two()
-            .trailing_zeros()
-            .saturating_sub(SHARD_BITS);
-        (cells <= DENSE_CELLS_PER_POINT.saturating_mul(len as u64) && shift <= DENSE_SHARD_BITS).then(|| {
+        let bits = cells.next_power_of_two().trailing_zeros();
+        let shift = bits.saturating_sub(DENSE_TARGET_SHARD_BITS).min(DENSE_SHARD_BITS);
+        (cells <= DENSE_CELLS_PER_POINT.saturating_mul(len as u64) && bits <= shift + SHARD_BITS).then(|| {
             DenseGrid {
                 grid,
                 strides: [(y * z) as u32, z as u32],
@@ -132,6 +138,23 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_dense_grid_takes_64_shards_unless_its_tables_need_more() {
+        let grid = Grid::new([0.0; 3], 1.0);
+        let shards = |last: [u32; 3]| {
+            let dense = DenseGrid::new(grid, last, usize::MAX).unwrap();
+            let cells: u64 = last.iter().map(|&index| u64::from(index) + 1).product();
+            (
+                cells.div_ceil(dense.cells_per_shard() as u64),
+                dense.cells_per_shard(),
+            )
+        };
+        assert_eq!(shards([9, 9, 9]), (63, 16));
+        assert_eq!(shards([2047, 1023, 0]), (64, 1 << 15));
+        assert_eq!(shards([2047, 2047, 0]), (128, 1 << 15));
+        assert_eq!(shards([2047, 4095, 0]), (256, 1 << 15));
     }
 
     #[test]
