@@ -103,7 +103,7 @@ where
 /// counting sort's) then hit the cache. A vector zeroed up front (`calloc`)
 /// has had its lines evicted again by the time they are written, and each
 /// scattered write to a line not yet fetched waits for it: at 1M points the
-/// shards' scatter took 2.5 times as long that way.
+/// shards' record stores took twice as long that way, zeroing included.
 pub(crate) fn zeroed_in_units<T, R, F>(len: usize, unit_len: usize, fill: F) -> (Vec<T>, Vec<R>)
 where
     T: Zeroable + Send,
