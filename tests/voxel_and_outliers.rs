@@ -22,6 +22,19 @@ struct ReferenceVoxel {
     color: [u64; 3],
 }
 
+impl ReferenceVoxel {
+    /// The mean of the positions, rounded to f32.
+    fn centroid(&self) -> [f32; 3] {
+        self.position.map(|sum| (sum / self.count as f64) as f32)
+    }
+
+    /// The mean colour, rounded to the nearest integer.
+    fn mean_color(&self) -> [u8; 3] {
+        let count = self.count as u64;
+        self.color.map(|sum| ((sum + count / 2) / count) as u8)
+    }
+}
+
 /// The voxels by brute force: grid from the minimum corner, groups ordered
 /// by their first point.
 fn reference_voxels(cloud: &PointCloud, size: f64) -> Vec<ReferenceVoxel> {
@@ -69,14 +82,9 @@ proptest! {
         prop_assert_eq!(down.normals().is_some(), cloud.normals().is_some());
         prop_assert_eq!(down.colors().is_some(), cloud.colors().is_some());
         for (i, voxel) in expected.iter().enumerate() {
-            let count = voxel.count as f64;
-            for a in 0..3 {
-                prop_assert_eq!(down.positions()[i][a], (voxel.position[a] / count) as f32);
-            }
+            prop_assert_eq!(down.positions()[i], Point3::from(voxel.centroid()));
             if let Some(colors) = down.colors() {
-                let half = voxel.count as u64 / 2;
-                let mean = voxel.color.map(|sum| ((sum + half) / voxel.count as u64) as u8);
-                prop_assert_eq!(colors[i], mean);
+                prop_assert_eq!(colors[i], voxel.mean_color());
             }
             if let Some(normals) = down.normals() {
                 let sum = Vector3::from(voxel.normal);
@@ -127,12 +135,12 @@ fn voxels_of_a_large_scene_match_brute_force() {
         let expected = reference_voxels(&scene, size);
         assert_eq!(down.len(), expected.len(), "voxel {size}");
         for (i, voxel) in expected.iter().enumerate() {
-            let count = voxel.count as f64;
-            let centroid = voxel.position.map(|sum| (sum / count) as f32);
-            assert_eq!(down.positions()[i], Point3::from(centroid), "voxel {size}, {i}");
-            let half = voxel.count as u64 / 2;
-            let mean = voxel.color.map(|sum| ((sum + half) / voxel.count as u64) as u8);
-            assert_eq!(down.colors().unwrap()[i], mean, "voxel {size}, {i}");
+            assert_eq!(
+                down.positions()[i],
+                Point3::from(voxel.centroid()),
+                "voxel {size}, {i}"
+            );
+            assert_eq!(down.colors().unwrap()[i], voxel.mean_color(), "voxel {size}, {i}");
         }
     }
 }

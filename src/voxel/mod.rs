@@ -71,19 +71,7 @@ impl PointCloud {
         if positions.is_empty() {
             return Ok(self.clone());
         }
-        let (origin, corner) = bounding_box(positions)?;
-        let grid = Grid::new(origin, voxel_size);
-        let last = [0, 1, 2].map(|axis| grid.index(axis, corner[axis]));
-        if let Some(axis) = (0..3).find(|&axis| last[axis] >= (1u64 << INDEX_BITS) as f64) {
-            return Err(Error::parameter(
-                "voxel_size",
-                format!(
-                    "{voxel_size} is too small for the cloud's extent of {} along {}: more than 2^{INDEX_BITS} voxels",
-                    corner[axis] - origin[axis],
-                    ["x", "y", "z"][axis]
-                ),
-            ));
-        }
+        let (grid, last) = grid_of(positions, voxel_size)?;
         if positions.len() > u32::MAX as usize {
             return Err(Error::parameter(
                 "point_cloud",
@@ -93,7 +81,6 @@ impl PointCloud {
                 ),
             ));
         }
-        let last = last.map(|index| index as u32);
         let layout = DenseGrid::new(grid, last, positions.len()).map_or(Layout::Hashed(grid), Layout::Dense);
         Ok(assemble(&self.voxels(layout), positions.len()))
     }
@@ -134,6 +121,28 @@ impl PointCloud {
     }
 }
 
+/// The grid of `voxel_size` from the minimum corner of `positions` (not
+/// empty), and its highest voxel index along each axis.
+///
+/// # Errors
+/// A non-finite position, or a voxel index along some axis past 2^32.
+fn grid_of(positions: &[Point3<f32>], voxel_size: f64) -> Result<(Grid, [u32; 3])> {
+    let (origin, corner) = bounding_box(positions)?;
+    let grid = Grid::new(origin, voxel_size);
+    let last = [0, 1, 2].map(|axis| grid.index(axis, corner[axis]));
+    if let Some(axis) = (0..3).find(|&axis| last[axis] >= (1u64 << INDEX_BITS) as f64) {
+        return Err(Error::parameter(
+            "voxel_size",
+            format!(
+                "{voxel_size} is too small for the cloud's extent of {} along {}: more than 2^{INDEX_BITS} voxels",
+                corner[axis] - origin[axis],
+                ["x", "y", "z"][axis]
+            ),
+        ));
+    }
+    Ok((grid, last.map(|index| index as u32)))
+}
+
 #[cfg(test)]
 mod tests {
     use nalgebra::Vector3;
@@ -159,9 +168,7 @@ mod tests {
 
     /// Both layouts of the same cloud and grid, when the dense one applies.
     fn both_layouts(cloud: &PointCloud, voxel_size: f64) -> Option<[PointCloud; 2]> {
-        let (origin, corner) = bounding_box(cloud.positions()).unwrap();
-        let grid = Grid::new(origin, voxel_size);
-        let last = [0, 1, 2].map(|axis| grid.index(axis, corner[axis]) as u32);
+        let (grid, last) = grid_of(cloud.positions(), voxel_size).unwrap();
         let dense = DenseGrid::new(grid, last, usize::MAX)?;
         let len = cloud.len();
         Some([
