@@ -10,7 +10,7 @@ use std::hint::black_box;
 mod common;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use vitreous::{OutlierRemoval, Plane, PlaneSegmentation, segmentation};
+use vitreous::{OutlierRemoval, Plane, PlaneSegmentation};
 
 fn segmentation(c: &mut Criterion) {
     let mut group = c.benchmark_group("segment_plane");
@@ -47,7 +47,7 @@ fn segmentation(c: &mut Criterion) {
                 })
             },
         );
-        let sdk = all.confidence(segmentation::SDK_CONFIDENCE);
+        let sdk = all.confidence(PlaneSegmentation::SDK_CONFIDENCE);
         group.bench_with_input(
             BenchmarkId::new("early stop 0.999 (SDK default)", &label),
             &cloud,
@@ -117,7 +117,7 @@ fn outliers(c: &mut Criterion) {
         group.throughput(Throughput::Elements(cloud.len() as u64));
         let params = OutlierRemoval::new(20, 2.0);
         group.bench_with_input(BenchmarkId::new("k 20", &label), &cloud, |b, cloud| {
-            b.iter(|| cloud.statistical_outliers(black_box(&params)).unwrap())
+            b.iter(|| cloud.statistical_inlier_indices(black_box(&params)).unwrap())
         });
         group.bench_with_input(
             BenchmarkId::new("reference: kiddo k-d tree, 21 nearest of every point", &label),

@@ -12,11 +12,10 @@ use nalgebra::Vector3;
 use vitreous::io::{self, LoadOptions, PlyFormat};
 use vitreous::{PointCloud, synthetic};
 
-const RAW: LoadOptions = LoadOptions {
-    remove_nan_points: false,
-    remove_infinite_points: false,
-    remove_duplicated_points: false,
-};
+const RAW: LoadOptions = LoadOptions::new()
+    .remove_nan_points(false)
+    .remove_infinite_points(false)
+    .remove_duplicated_points(false);
 
 /// A tabletop scene of `n` points with normals and colours.
 fn scene(n: usize) -> PointCloud {

@@ -70,7 +70,10 @@ fn main() -> vitreous::Result<()> {
                 } else {
                     full
                 };
-                let scene = format!("tabletop {points} s{seed}{}", if positions_only { " xyz" } else { "" });
+                let scene = format!(
+                    "tabletop {points} s{seed}{}",
+                    if positions_only { " xyz" } else { "" }
+                );
                 let far = PointCloud::new(
                     cloud
                         .positions()
@@ -87,7 +90,8 @@ fn main() -> vitreous::Result<()> {
                     report(
                         "project noise",
                         &scene,
-                        Digest::new().cloud(&cloud.project_onto_plane(plane_used, Some(WhiteNoise::new(0.5, 7)?))?),
+                        Digest::new()
+                            .cloud(&cloud.project_onto_plane(plane_used, Some(WhiteNoise::new(0.5, 7)))?),
                     );
                     report(
                         "filter distance",
@@ -111,11 +115,18 @@ fn main() -> vitreous::Result<()> {
                     );
                 }
                 let centroid = cloud.centroid()?;
-                report("centroid", &scene, Digest::new().floats(&[centroid.x, centroid.y, centroid.z]));
+                report(
+                    "centroid",
+                    &scene,
+                    Digest::new().floats(&[centroid.x, centroid.y, centroid.z]),
+                );
                 for params in [
                     PlaneSegmentation::new(4.0).max_iterations(1000),
                     PlaneSegmentation::new(4.0).max_iterations(1000).confidence(0.999),
-                    PlaneSegmentation::new(2.0).sample_size(10).max_iterations(200).seed(9),
+                    PlaneSegmentation::new(2.0)
+                        .sample_size(10)
+                        .max_iterations(200)
+                        .seed(9),
                 ] {
                     let fit = cloud.segment_plane(&params)?;
                     report(
@@ -128,17 +139,35 @@ fn main() -> vitreous::Result<()> {
                     );
                 }
                 for size in [0.3, 1.0, 5.0, 40.0] {
-                    report("voxel", &scene, Digest::new().cloud(&cloud.voxel_downsample(size)?));
-                    report("voxel far", &scene, Digest::new().cloud(&far.voxel_downsample(size)?));
+                    report(
+                        "voxel",
+                        &scene,
+                        Digest::new().cloud(&cloud.voxel_downsample(size)?),
+                    );
+                    report(
+                        "voxel far",
+                        &scene,
+                        Digest::new().cloud(&far.voxel_downsample(size)?),
+                    );
                 }
                 for (k, ratio) in [(20, 2.0), (8, 1.0)] {
-                    let split = cloud.statistical_outliers(&OutlierRemoval::new(k, ratio))?;
+                    let split = Partition::from_kept(
+                        cloud.statistical_inlier_indices(&OutlierRemoval::new(k, ratio))?,
+                        cloud.len(),
+                    );
                     report("outliers", &scene, Digest::new().partition(&split));
                 }
-                let split = far.statistical_outliers(&OutlierRemoval::new(20, 2.0))?;
+                let split = Partition::from_kept(
+                    far.statistical_inlier_indices(&OutlierRemoval::new(20, 2.0))?,
+                    far.len(),
+                );
                 report("outliers far", &scene, Digest::new().partition(&split));
                 if points == 100_000 {
-                    for format in [PlyFormat::BinaryLittleEndian, PlyFormat::BinaryBigEndian, PlyFormat::Ascii] {
+                    for format in [
+                        PlyFormat::BinaryLittleEndian,
+                        PlyFormat::BinaryBigEndian,
+                        PlyFormat::Ascii,
+                    ] {
                         let mut bytes = Vec::new();
                         io::write_point_cloud(&cloud, &mut bytes, format)?;
                         report("save", &scene, Digest::new().bytes(&bytes));
@@ -154,19 +183,30 @@ fn main() -> vitreous::Result<()> {
         let Ok(cloud) = io::load_point_cloud(&path) else {
             continue;
         };
-        let scene = path.file_name().map_or_else(String::new, |name| name.to_string_lossy().into_owned());
+        let scene = path
+            .file_name()
+            .map_or_else(String::new, |name| name.to_string_lossy().into_owned());
         report("load", &scene, Digest::new().cloud(&cloud));
         let scale = 0.002 * extent(&cloud);
         for size in [scale, 4.0 * scale] {
-            report("voxel", &scene, Digest::new().cloud(&cloud.voxel_downsample(size)?));
+            report(
+                "voxel",
+                &scene,
+                Digest::new().cloud(&cloud.voxel_downsample(size)?),
+            );
         }
-        let split = cloud.statistical_outliers(&OutlierRemoval::new(20, 2.0))?;
+        let split = Partition::from_kept(
+            cloud.statistical_inlier_indices(&OutlierRemoval::new(20, 2.0))?,
+            cloud.len(),
+        );
         report("outliers", &scene, Digest::new().partition(&split));
         let fit = cloud.segment_plane(&PlaneSegmentation::new(scale).max_iterations(500))?;
         report(
             "segment",
             &scene,
-            Digest::new().floats(&fit.plane.coefficients()).indices(&fit.inliers),
+            Digest::new()
+                .floats(&fit.plane.coefficients())
+                .indices(&fit.inliers),
         );
     }
     Ok(())

@@ -347,19 +347,19 @@ fn log_to_rerun(input: &PointCloud, outcome: &Outcome, name: &str, target: &Reru
         RerunTarget::File(path) => builder.save(path),
         RerunTarget::Spawn => builder.spawn(),
     };
-    let rerun_error = |error: &dyn std::fmt::Display| vitreous::Error::Io {
-        path: "<rerun>".into(),
-        source: std::io::Error::other(error.to_string()),
-    };
-    let recording = recording.map_err(|e| rerun_error(&e))?;
+    fn rerun_error(error: impl std::error::Error + Send + Sync + 'static) -> vitreous::Error {
+        vitreous::Error::Rerun {
+            source: Box::new(error),
+        }
+    }
+    let recording = recording.map_err(rerun_error)?;
     let plane = outcome
         .plane
         .map(vitreous::Plane::from_coefficients)
         .transpose()?;
     let output = outcome.cloud.as_ref().unwrap_or(input);
-    vitreous::rerun_log::log_before_after(&recording, input, plane.as_ref(), output, name)
-        .map_err(|e| rerun_error(&e))?;
-    recording.flush_blocking().map_err(|e| rerun_error(&e))?;
+    vitreous::rerun_log::log_before_after(&recording, input, plane.as_ref(), output, name)?;
+    recording.flush_blocking().map_err(rerun_error)?;
     log("SUCCESS", "Logged input and output to Rerun");
     Ok(())
 }
@@ -397,9 +397,7 @@ fn render(input: &PointCloud, outcome: &Outcome, name: &str, path: &Path) -> Res
         source,
     };
     let file = std::fs::File::create(path).map_err(io_error)?;
-    picture
-        .write_png(std::io::BufWriter::new(file))
-        .map_err(io_error)?;
+    picture.write_png(std::io::BufWriter::new(file))?;
     log(
         "SUCCESS",
         &format!("Rendered {} in {:.2?}", path.display(), start.elapsed()),

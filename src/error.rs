@@ -71,13 +71,35 @@ pub enum Error {
         iterations: usize,
     },
 
-    /// A PLY file (or byte stream) that cannot be read as a point cloud.
-    #[error("{source_name}: {message}")]
-    Ply {
-        /// The path, or `<bytes>` / `<reader>` for in-memory input.
-        source_name: String,
-        /// Where in the file and what went wrong.
+    /// A PLY file (or byte stream) that cannot be read as a point cloud:
+    /// the [`PlyError`](crate::io::PlyError) says what kind of fault and
+    /// where.
+    #[error("{0}")]
+    Ply(Box<crate::io::PlyError>),
+
+    /// The k-d tree behind the neighbour search could not index the cloud
+    /// (kiddo's construction error, in words: kiddo is not part of the
+    /// public API).
+    #[error("point_cloud cannot be indexed by the k-d tree: {message}")]
+    SpatialIndex {
+        /// What the tree reported.
         message: String,
+    },
+
+    /// A picture could not be encoded as PNG (feature `render`).
+    #[error("cannot encode the picture as PNG: {source}")]
+    Render {
+        /// The encoder's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+
+    /// The Rerun SDK could not record or send (feature `rerun`).
+    #[error("rerun: {source}")]
+    Rerun {
+        /// The SDK's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
     },
 
     /// An I/O error while reading or writing a file.
@@ -102,6 +124,19 @@ pub enum Error {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// An [`Error::Ply`] of `error`.
+    pub(crate) fn ply(error: crate::io::PlyError) -> Self {
+        Error::Ply(Box::new(error))
+    }
+
+    /// An [`Error::Rerun`] of the SDK's `error`.
+    #[cfg(feature = "rerun")]
+    pub(crate) fn rerun(error: impl std::error::Error + Send + Sync + 'static) -> Self {
+        Error::Rerun {
+            source: Box::new(error),
+        }
+    }
+
     /// An [`Error::InvalidParameter`] for the parameter `name`.
     pub(crate) fn parameter(name: &'static str, message: impl Into<String>) -> Self {
         Error::InvalidParameter {

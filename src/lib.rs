@@ -37,7 +37,7 @@
 //! | `calculate_point_cloud_centroid` | [`calculate_point_cloud_centroid`] | [`PointCloud::centroid`] |
 //! | `segment_point_cloud_using_plane` | [`segment_point_cloud_using_plane`] | [`PointCloud::segment_plane`] with [`PlaneSegmentation`] |
 //! | `filter_point_cloud_using_voxel_downsampling` | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
-//! | `filter_point_cloud_using_statistical_outlier_removal` | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_outliers`] |
+//! | `filter_point_cloud_using_statistical_outlier_removal` | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] |
 //! | `io.load_point_cloud` | [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] for any reader |
 //! | `io.save_point_cloud` | [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] for any writer |
 //!
@@ -86,55 +86,31 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
-mod bounds;
-mod centroid;
 mod cloud;
-mod cloud_buffers;
 mod error;
-mod fill;
-#[cfg(any(feature = "render", feature = "rerun"))]
-mod footprint;
-mod grid_search;
-mod interop;
 pub mod io;
-mod mean_slots;
-mod near_candidates;
-mod nearest_mean;
-mod neighbor_grid;
-mod neighbor_means;
-mod neighbor_scale;
+mod kernel;
+mod neighbors;
 mod noise;
 mod outliers;
-mod parallel;
-mod partition;
-pub mod plane;
-mod plane_filter;
-mod plane_fit;
-mod projection;
-mod radix_sort;
-#[cfg(feature = "render")]
-pub mod render;
-#[cfg(feature = "rerun")]
-pub mod rerun_log;
-pub mod segmentation;
-mod selection;
-#[cfg(feature = "serde")]
-mod serde_support;
-mod shards;
-mod simd;
-mod skills;
+mod plane;
+mod sdk;
 pub mod synthetic;
+#[cfg(any(feature = "render", feature = "rerun"))]
+mod view;
 mod voxel;
-mod wide;
 
-pub use cloud::{CloudParts, PointCloud};
+#[cfg(feature = "render")]
+pub use view::render;
+#[cfg(feature = "rerun")]
+pub use view::rerun_log;
+
+pub use cloud::{CloudParts, Partition, PointCloud};
 pub use error::{Error, Result};
 pub use noise::WhiteNoise;
 pub use outliers::OutlierRemoval;
-pub use partition::Partition;
-pub use plane::Plane;
-pub use segmentation::{PlaneFit, PlaneSegmentation};
-pub use skills::{
+pub use plane::{Plane, PlaneFit, PlaneSegmentation};
+pub use sdk::{
     calculate_plane_normal, calculate_point_cloud_centroid,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,

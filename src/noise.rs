@@ -11,61 +11,48 @@ use crate::error::{Error, Result};
 /// The stream is ChaCha8 (fixed by `rand_chacha`, unlike `StdRng`): the
 /// points of work unit *k* (a fixed-size chunk of the cloud) draw from stream
 /// *k* of the seed, so the result depends on the seed alone, never on how many
-/// threads ran.
+/// threads ran. Both values are required, so [`WhiteNoise::new`] takes them;
+/// the standard deviation is checked (finite and `>= 0`) when the projection
+/// runs, with an error naming `white_noise_standard_deviation`.
 ///
 /// ```
-/// use vitreous::WhiteNoise;
+/// use vitreous::{Plane, PointCloud, WhiteNoise};
 ///
-/// let noise = WhiteNoise::new(0.5, 42)?;
-/// assert_eq!(noise.standard_deviation(), 0.5);
-/// assert!(WhiteNoise::new(-1.0, 42).is_err());
+/// let noise = WhiteNoise::new(0.5, 42);
+/// assert_eq!(noise.standard_deviation, 0.5);
+/// let floor = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?;
+/// let cloud = PointCloud::new(vec![nalgebra::Point3::new(1.0, 2.0, 3.0)]);
+/// assert!(cloud.project_onto_plane(&floor, Some(WhiteNoise::new(-1.0, 42))).is_err());
 /// # Ok::<(), vitreous::Error>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct WhiteNoise {
-    standard_deviation: f64,
-    seed: u64,
+    /// The standard deviation σ, in scene units (the SDK's
+    /// `white_noise_standard_deviation`).
+    pub standard_deviation: f64,
+    /// The seed of the streams.
+    pub seed: u64,
 }
 
 impl WhiteNoise {
     /// Noise of standard deviation `standard_deviation` (scene units) drawn from `seed`.
     ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] naming `white_noise_standard_deviation`
-    /// unless it is finite and `>= 0`.
-    ///
     /// ```
-    /// assert!(vitreous::WhiteNoise::new(f64::NAN, 1).is_err());
-    /// assert!(vitreous::WhiteNoise::new(0.0, 1).is_ok());
+    /// let noise = vitreous::WhiteNoise::new(2.0, 7);
+    /// assert_eq!((noise.standard_deviation, noise.seed), (2.0, 7));
     /// ```
-    pub fn new(standard_deviation: f64, seed: u64) -> Result<Self> {
-        check_standard_deviation(standard_deviation)?;
-        Ok(WhiteNoise {
+    #[must_use]
+    pub fn new(standard_deviation: f64, seed: u64) -> Self {
+        WhiteNoise {
             standard_deviation,
             seed,
-        })
+        }
     }
 
-    /// The standard deviation σ.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::WhiteNoise::new(2.0, 0)?.standard_deviation(), 2.0);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn standard_deviation(&self) -> f64 {
-        self.standard_deviation
-    }
-
-    /// The seed.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::WhiteNoise::new(2.0, 7)?.seed(), 7);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn seed(&self) -> u64 {
-        self.seed
+    /// Checks the parameters, as the projection does before it runs.
+    pub(crate) fn check(&self) -> Result<()> {
+        check_standard_deviation(self.standard_deviation)
     }
 
     /// The sampler for work unit `chunk_index`.

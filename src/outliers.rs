@@ -1,27 +1,34 @@
 //! Statistical outlier removal: the mean distance of every point to its k
-//! nearest other points (see [`crate::neighbor_means`]) against the global
+//! nearest other points (see [`crate::neighbors::means`]) against the global
 //! mean plus a multiple of the standard deviation of those means.
 
 use nalgebra::Point3;
 
-use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::fill;
-use crate::neighbor_means::{self, NeighborMeans};
-use crate::parallel;
-use crate::partition::Partition;
+use crate::kernel::bounds::bounding_box;
+use crate::kernel::fill;
+use crate::kernel::parallel;
+use crate::neighbors::means::{self, NeighborMeans};
 
-/// Parameters of [`PointCloud::statistical_outliers`].
+/// Parameters of statistical outlier removal
+/// ([`PointCloud::remove_statistical_outliers`]): both are required, so
+/// [`OutlierRemoval::new`] takes them; they are checked when the removal runs.
 ///
 /// ```
 /// let params = vitreous::OutlierRemoval::new(20, 2.0);
-/// assert_eq!(params.num_neighbors(), 20);
+/// assert_eq!(params.num_neighbors, 20);
+/// assert_eq!(params.standard_deviation_ratio, 2.0);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct OutlierRemoval {
-    num_neighbors: usize,
-    standard_deviation_ratio: f64,
+    /// The neighbour count k (the SDK's `num_neighbors`): `> 0` and below the
+    /// number of points.
+    pub num_neighbors: usize,
+    /// The multiple of the standard deviation (the SDK's
+    /// `standard_deviation_ratio`): finite and `> 0`.
+    pub standard_deviation_ratio: f64,
 }
 
 impl OutlierRemoval {
@@ -31,7 +38,7 @@ impl OutlierRemoval {
     ///
     /// ```
     /// let params = vitreous::OutlierRemoval::new(8, 1.5);
-    /// assert_eq!(params.standard_deviation_ratio(), 1.5);
+    /// assert_eq!(params.standard_deviation_ratio, 1.5);
     /// ```
     #[must_use]
     pub fn new(num_neighbors: usize, standard_deviation_ratio: f64) -> Self {
@@ -40,30 +47,11 @@ impl OutlierRemoval {
             standard_deviation_ratio,
         }
     }
-
-    /// The neighbour count k.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::OutlierRemoval::new(8, 1.5).num_neighbors(), 8);
-    /// ```
-    #[must_use]
-    pub fn num_neighbors(&self) -> usize {
-        self.num_neighbors
-    }
-
-    /// The multiple of the standard deviation.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::OutlierRemoval::new(8, 1.5).standard_deviation_ratio(), 1.5);
-    /// ```
-    #[must_use]
-    pub fn standard_deviation_ratio(&self) -> f64 {
-        self.standard_deviation_ratio
-    }
 }
 
 impl PointCloud {
-    /// Which points statistical outlier removal keeps and which it removes.
+    /// The indices of the points statistical outlier removal keeps, ascending
+    /// (see [`Partition::from_kept`] for both sides).
     ///
     /// For each point, the mean Euclidean (not squared) distance to its
     /// `num_neighbors` nearest other points is found exactly on uniform grids
@@ -84,15 +72,16 @@ impl PointCloud {
     ///
     /// ```
     /// use nalgebra::Point3;
-    /// use vitreous::{OutlierRemoval, PointCloud};
+    /// use vitreous::{OutlierRemoval, Partition, PointCloud};
     ///
     /// let mut positions: Vec<_> = (0..100).map(|i| Point3::new((i % 10) as f32, (i / 10) as f32, 0.0)).collect();
     /// positions.push(Point3::new(50.0, 50.0, 50.0));
-    /// let split = PointCloud::new(positions).statistical_outliers(&OutlierRemoval::new(4, 1.0))?;
-    /// assert_eq!(split.removed, vec![100]);
+    /// let cloud = PointCloud::new(positions);
+    /// let kept = cloud.statistical_inlier_indices(&OutlierRemoval::new(4, 1.0))?;
+    /// assert_eq!(Partition::from_kept(kept, cloud.len()).removed, vec![100]);
     /// # Ok::<(), vitreous::Error>(())
     /// ```
-    pub fn statistical_outliers(&self, params: &OutlierRemoval) -> Result<Partition> {
+    pub fn statistical_inlier_indices(&self, params: &OutlierRemoval) -> Result<Vec<usize>> {
         let k = params.num_neighbors;
         let ratio = params.standard_deviation_ratio;
         if !(ratio.is_finite() && ratio > 0.0) {
@@ -114,15 +103,14 @@ impl PointCloud {
         let n = found.means.len() as f64;
         let mean = chunked_sum(&found.means, |d| d) / n;
         let variance = chunked_sum(&found.means, |d| (d - mean) * (d - mean)) / (n - 1.0);
-        let kept = within_limit(&found, mean + ratio * variance.sqrt());
-        Ok(Partition::from_kept(kept, self.len()))
+        Ok(within_limit(&found, mean + ratio * variance.sqrt()))
     }
 
     /// The points statistical outlier removal keeps, in input order with all
-    /// attributes. See [`PointCloud::statistical_outliers`].
+    /// attributes. See [`PointCloud::statistical_inlier_indices`].
     ///
     /// # Errors
-    /// As [`PointCloud::statistical_outliers`].
+    /// As [`PointCloud::statistical_inlier_indices`].
     ///
     /// ```
     /// let scene = vitreous::synthetic::tabletop_cans(5_000, 2);
@@ -131,8 +119,8 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn remove_statistical_outliers(&self, params: &OutlierRemoval) -> Result<PointCloud> {
-        let split = self.statistical_outliers(params)?;
-        Ok(self.gather(&split.kept))
+        let kept = self.statistical_inlier_indices(params)?;
+        Ok(self.gather(&kept))
     }
 }
 
@@ -206,7 +194,7 @@ fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<Neighb
     });
     let centred_low = [0, 1, 2].map(|axis| low[axis] - centroid[axis]);
     let centred_high = [0, 1, 2].map(|axis| high[axis] - centroid[axis]);
-    neighbor_means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
+    means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
 }
 
 #[cfg(test)]

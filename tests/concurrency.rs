@@ -5,16 +5,21 @@
 mod common;
 
 use common::cloud_bytes;
-use vitreous::{OutlierRemoval, Plane, PlaneSegmentation, PointCloud, WhiteNoise, synthetic};
+use vitreous::{OutlierRemoval, Partition, Plane, PlaneSegmentation, PointCloud, WhiteNoise, synthetic};
 
 /// Every skill's output on `cloud`, as bits.
 fn everything(cloud: &PointCloud, seed: u64) -> Vec<Vec<u32>> {
     let table = Plane::from_coefficients(synthetic::TABLE_PLANE).unwrap();
-    let noise = Some(WhiteNoise::new(0.5, seed).unwrap());
+    let noise = Some(WhiteNoise::new(0.5, seed));
     let fit = cloud
         .segment_plane(&PlaneSegmentation::new(4.0).seed(seed).confidence(0.99))
         .unwrap();
-    let outliers = cloud.statistical_outliers(&OutlierRemoval::new(8, 2.0)).unwrap();
+    let outliers = Partition::from_kept(
+        cloud
+            .statistical_inlier_indices(&OutlierRemoval::new(8, 2.0))
+            .unwrap(),
+        cloud.len(),
+    );
     let mut bytes = vec![
         cloud_bytes(&cloud.project_onto_plane(&table, noise).unwrap()),
         cloud_bytes(&cloud.filter_by_plane_distance(&table, 4.0).unwrap()),

@@ -9,11 +9,10 @@ use vitreous::io::{LoadOptions, parse_point_cloud};
 #[test]
 fn regression_files_load_without_crashing() {
     let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz-regressions");
-    let raw = LoadOptions {
-        remove_nan_points: false,
-        remove_infinite_points: false,
-        remove_duplicated_points: false,
-    };
+    let raw = LoadOptions::new()
+        .remove_nan_points(false)
+        .remove_infinite_points(false)
+        .remove_duplicated_points(false);
     let mut checked = 0;
     for entry in std::fs::read_dir(&folder).unwrap() {
         let path = entry.unwrap().path();

@@ -7,7 +7,7 @@ use std::process::Command;
 
 mod common;
 
-use vitreous::{OutlierRemoval, PointCloud};
+use vitreous::{OutlierRemoval, Partition, PointCloud};
 
 fn scipy_available() -> bool {
     common::python_has("scipy.spatial, numpy")
@@ -51,9 +51,12 @@ fn scipy_means(cloud: &PointCloud, k: usize, ratio: f64) -> (Vec<f64>, f64) {
 /// Checks that vitreous keeps exactly the points scipy keeps, but for points
 /// whose scipy mean is within 1e-5 of the limit (f32 against f64 distances).
 fn assert_kept_as_scipy(name: &str, cloud: &PointCloud, k: usize, ratio: f64) {
-    let split = cloud
-        .statistical_outliers(&OutlierRemoval::new(k, ratio))
-        .unwrap();
+    let split = Partition::from_kept(
+        cloud
+            .statistical_inlier_indices(&OutlierRemoval::new(k, ratio))
+            .unwrap(),
+        cloud.len(),
+    );
     let (means, limit) = scipy_means(cloud, k, ratio);
     let mut kept = vec![false; cloud.len()];
     for &index in &split.kept {

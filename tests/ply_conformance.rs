@@ -32,11 +32,10 @@ const DISAGREEMENTS: &[(&str, &str)] = &[
     ),
 ];
 
-const RAW: LoadOptions = LoadOptions {
-    remove_nan_points: false,
-    remove_infinite_points: false,
-    remove_duplicated_points: false,
-};
+const RAW: LoadOptions = LoadOptions::new()
+    .remove_nan_points(false)
+    .remove_infinite_points(false)
+    .remove_duplicated_points(false);
 
 fn as_f32(value: &Value) -> f32 {
     match value {

@@ -8,11 +8,10 @@ use proptest::prelude::*;
 use vitreous::PointCloud;
 use vitreous::io::{self, LoadOptions, PlyFormat};
 
-const RAW: LoadOptions = LoadOptions {
-    remove_nan_points: false,
-    remove_infinite_points: false,
-    remove_duplicated_points: false,
-};
+const RAW: LoadOptions = LoadOptions::new()
+    .remove_nan_points(false)
+    .remove_infinite_points(false)
+    .remove_duplicated_points(false);
 const FORMATS: [PlyFormat; 3] = [
     PlyFormat::Ascii,
     PlyFormat::BinaryLittleEndian,
@@ -116,15 +115,9 @@ fn load_options_drop_nan_infinite_and_duplicates_keeping_order() {
                  3 0 0 1 1 1\nnan 0 0 2 2 2\n1 0 0 3 3 3\n3 0 0 4 4 4\ninf 0 0 5 5 5\n-0 0 0 6 6 6\n";
     let default = io::parse_point_cloud(text, &LoadOptions::default()).unwrap();
     assert_eq!(default.colors().unwrap(), &[[1, 1, 1], [3, 3, 3], [6, 6, 6]]);
-    let keep_duplicates = LoadOptions {
-        remove_duplicated_points: false,
-        ..LoadOptions::default()
-    };
+    let keep_duplicates = LoadOptions::new().remove_duplicated_points(false);
     assert_eq!(io::parse_point_cloud(text, &keep_duplicates).unwrap().len(), 4);
-    let keep_nan = LoadOptions {
-        remove_nan_points: false,
-        ..LoadOptions::default()
-    };
+    let keep_nan = LoadOptions::new().remove_nan_points(false);
     assert_eq!(io::parse_point_cloud(text, &keep_nan).unwrap().len(), 4);
     assert_eq!(io::parse_point_cloud(text, &RAW).unwrap().len(), 6);
 }

@@ -144,11 +144,10 @@ fn every_truncation_of_binary_and_ascii_files_is_an_error_or_a_prefix() {
         let mut bytes = Vec::new();
         io::write_point_cloud(&cloud, &mut bytes, format).unwrap();
         for cut in 0..bytes.len() {
-            let raw = LoadOptions {
-                remove_nan_points: false,
-                remove_infinite_points: false,
-                remove_duplicated_points: false,
-            };
+            let raw = LoadOptions::new()
+                .remove_nan_points(false)
+                .remove_infinite_points(false)
+                .remove_duplicated_points(false);
             match io::parse_point_cloud(&bytes[..cut], &raw) {
                 Err(error) => assert!(!error.to_string().is_empty()),
                 // A cut ascii file whose last row lost only digits still parses, as a different number.

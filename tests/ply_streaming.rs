@@ -4,11 +4,10 @@
 use nalgebra::Vector3;
 use vitreous::io::{self, LoadOptions, PlyFormat};
 
-const RAW: LoadOptions = LoadOptions {
-    remove_nan_points: false,
-    remove_infinite_points: false,
-    remove_duplicated_points: false,
-};
+const RAW: LoadOptions = LoadOptions::new()
+    .remove_nan_points(false)
+    .remove_infinite_points(false)
+    .remove_duplicated_points(false);
 
 #[test]
 fn multi_block_files_stream_to_the_same_cloud() {

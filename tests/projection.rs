@@ -100,7 +100,7 @@ proptest! {
     fn output_is_identical_for_one_and_two_threads(seed in any::<u64>(), coefficients in plane_coefficients(10.0)) {
         let cloud = vitreous::synthetic::engine_parts(40_000, seed);
         let plane = Plane::from_coefficients(coefficients).unwrap();
-        let noise = Some(WhiteNoise::new(0.5, seed).unwrap());
+        let noise = Some(WhiteNoise::new(0.5, seed));
         let one = with_threads(1, || cloud.project_onto_plane(&plane, noise).unwrap());
         let two = with_threads(2, || cloud.project_onto_plane(&plane, noise).unwrap());
         prop_assert_eq!(cloud_bytes(&one), cloud_bytes(&two));
@@ -113,12 +113,12 @@ fn seeded_noise_is_reproducible_and_gaussian() {
     let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 0.0); n]);
     let plane = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap();
     let sigma = 0.25;
-    let noise = Some(WhiteNoise::new(sigma, 99).unwrap());
+    let noise = Some(WhiteNoise::new(sigma, 99));
     let a = cloud.project_onto_plane(&plane, noise).unwrap();
     let b = cloud.project_onto_plane(&plane, noise).unwrap();
     assert_eq!(a, b);
     let other = cloud
-        .project_onto_plane(&plane, Some(WhiteNoise::new(sigma, 100).unwrap()))
+        .project_onto_plane(&plane, Some(WhiteNoise::new(sigma, 100)))
         .unwrap();
     assert_ne!(a, other);
     let samples: Vec<f64> = a
@@ -147,7 +147,7 @@ fn noise_stream_is_pinned() {
     let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 0.0); 2]);
     let plane = Plane::from_coefficients([0.0, 0.0, 1.0, 0.0]).unwrap();
     let noisy = cloud
-        .project_onto_plane(&plane, Some(WhiteNoise::new(1.0, 42).unwrap()))
+        .project_onto_plane(&plane, Some(WhiteNoise::new(1.0, 42)))
         .unwrap();
     let bits: Vec<u32> = noisy
         .positions()

@@ -8,7 +8,7 @@ use common::{cloud, cloud_bytes, with_threads};
 use nalgebra::{Point3, Vector3};
 use proptest::prelude::*;
 use vitreous::{
-    Error, OutlierRemoval, PointCloud, filter_point_cloud_using_statistical_outlier_removal,
+    Error, OutlierRemoval, Partition, PointCloud, filter_point_cloud_using_statistical_outlier_removal,
     filter_point_cloud_using_voxel_downsampling,
 };
 
@@ -101,7 +101,7 @@ proptest! {
     #[test]
     fn outlier_removal_matches_brute_force_knn(cloud in cloud(150, 30.0), k in 1usize..8, ratio in 0.3f64..3.0) {
         prop_assume!(cloud.len() > k + 1);
-        let split = cloud.statistical_outliers(&OutlierRemoval::new(k, ratio)).unwrap();
+        let split = Partition::from_kept(cloud.statistical_inlier_indices(&OutlierRemoval::new(k, ratio)).unwrap(), cloud.len());
         let positions = cloud.positions();
         let means: Vec<f64> = positions
             .iter()
@@ -235,8 +235,8 @@ fn outlier_removal_drops_the_outliers_below_the_table() {
 fn outlier_removal_is_identical_for_one_and_two_threads() {
     let scene = vitreous::synthetic::tabletop_cans(100_000, 9);
     let params = OutlierRemoval::new(10, 1.5);
-    let one = with_threads(1, || scene.statistical_outliers(&params).unwrap());
-    let two = with_threads(2, || scene.statistical_outliers(&params).unwrap());
+    let one = with_threads(1, || scene.statistical_inlier_indices(&params).unwrap());
+    let two = with_threads(2, || scene.statistical_inlier_indices(&params).unwrap());
     assert_eq!(one, two);
 }
 

@@ -10,6 +10,6 @@ use vitreous::io::{LoadOptions, parse_point_cloud};
 fuzz_target!(|data: &[u8]| {
     let Some((&selector, rest)) = data.split_first() else { return };
     let Some(file) = common::file(selector, rest, "ascii") else { return };
-    let raw = LoadOptions { remove_nan_points: false, remove_infinite_points: false, remove_duplicated_points: false };
+    let raw = LoadOptions::new().remove_nan_points(false).remove_infinite_points(false).remove_duplicated_points(false);
     let _ = parse_point_cloud(&file, &raw);
 });

@@ -3,12 +3,13 @@
 //! parallel pieces of the file. Every loop over a declared
 //! count consumes a line per row, so it ends with the file.
 
+use super::error::{PlyError, PlyErrorKind, PlyResult};
 use super::header::{Element, Header, PropertyKind};
 use super::scalar::Scalar;
 use super::vertex::VertexLayout;
 use crate::cloud::PointCloud;
-use crate::cloud_buffers::CloudSlots;
-use crate::parallel;
+use crate::cloud::buffers::CloudSlots;
+use crate::kernel::parallel;
 
 /// Reads the vertex element `vertex` of an ascii file and checks the shape of
 /// every row of the other elements.
@@ -16,7 +17,7 @@ use crate::parallel;
 /// # Errors
 /// A message naming the element, row and property of a short row, a bad
 /// token, a value out of its type's range, or a file that ends early.
-pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> Result<PointCloud, String> {
+pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> PlyResult<PointCloud> {
     let layout = VertexLayout::new(&header.elements[vertex])?;
     let mut lines = Lines::new(bytes, header.payload_start);
     let mut cloud = None;
@@ -36,11 +37,16 @@ pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> Result
     Ok(cloud.unwrap_or_else(|| PointCloud::new(Vec::new())))
 }
 
-fn early_end(element: &Element, row: usize) -> String {
-    format!(
-        "element '{}' row {row}: file ends early ({} rows declared)",
-        element.name, element.count
+fn early_end(element: &Element, row: usize) -> PlyError {
+    PlyError::new(
+        PlyErrorKind::Truncated,
+        format!(
+            "element '{}' row {row}: file ends early ({} rows declared)",
+            element.name, element.count
+        ),
     )
+    .in_element(&element.name)
+    .at_row(row)
 }
 
 /// Bytes per work unit of the ascii vertex rows (each unit ends at a line end).
@@ -50,11 +56,7 @@ const PIECE_BYTES: usize = 1 << 20;
 /// pieces at line ends, the rows of each piece are counted in parallel, and
 /// each piece then parses its share of the rows straight into place. No
 /// buffer is reserved before the rows are known to exist.
-fn read_vertices(
-    lines: &mut Lines<'_>,
-    element: &Element,
-    layout: &VertexLayout,
-) -> Result<PointCloud, String> {
+fn read_vertices(lines: &mut Lines<'_>, element: &Element, layout: &VertexLayout) -> PlyResult<PointCloud> {
     let count = element.count as usize;
     let bytes = lines.bytes;
     let pieces = piece_bounds(bytes, lines.offset);
@@ -86,7 +88,7 @@ fn read_vertices(
         parse_rows(&mut piece, element, layout, first_row, &mut slots)?;
         Ok(piece.offset)
     });
-    let ends = ends.into_iter().collect::<Result<Vec<usize>, String>>()?;
+    let ends = ends.into_iter().collect::<PlyResult<Vec<usize>>>()?;
     if let Some(last) = shares.iter().rposition(|&share| share > 0) {
         lines.offset = ends[last];
     }
@@ -114,7 +116,7 @@ fn parse_rows(
     layout: &VertexLayout,
     first_row: usize,
     slots: &mut CloudSlots<'_>,
-) -> Result<(), String> {
+) -> PlyResult<()> {
     let mut values = vec![0.0; element.properties.len()];
     let scalars: Option<Vec<Scalar>> = element
         .properties
@@ -197,30 +199,37 @@ fn skip_separators(line: &[u8], mut position: usize) -> usize {
 
 /// Checks one row's shape; with `values`, also parses every scalar into
 /// `values[property index]`.
-fn parse_row(
-    line: &[u8],
-    element: &Element,
-    row: usize,
-    mut values: Option<&mut Vec<f64>>,
-) -> Result<(), String> {
+fn parse_row(line: &[u8], element: &Element, row: usize, mut values: Option<&mut Vec<f64>>) -> PlyResult<()> {
     let mut tokens = Tokens { line, position: 0 };
     for (index, property) in element.properties.iter().enumerate() {
         let mut next = |what: &str| {
             tokens.next().ok_or_else(|| {
-                format!(
-                    "element '{}' row {row}: property '{}': early end of line (no {what})",
-                    element.name, property.name
+                PlyError::new(
+                    PlyErrorKind::Truncated,
+                    format!(
+                        "element '{}' row {row}: property '{}': early end of line (no {what})",
+                        element.name, property.name
+                    ),
                 )
+                .in_element(&element.name)
+                .at_row(row)
+                .at_property(&property.name)
             })
         };
         let bad = |token: &[u8], scalar: Scalar| {
-            format!(
-                "element '{}' row {row}: property '{}': '{}' is not a valid {}",
-                element.name,
-                property.name,
-                String::from_utf8_lossy(&token[..token.len().min(40)]),
-                scalar.name()
+            PlyError::new(
+                PlyErrorKind::BadValue,
+                format!(
+                    "element '{}' row {row}: property '{}': '{}' is not a valid {}",
+                    element.name,
+                    property.name,
+                    String::from_utf8_lossy(&token[..token.len().min(40)]),
+                    scalar.name()
+                ),
             )
+            .in_element(&element.name)
+            .at_row(row)
+            .at_property(&property.name)
         };
         match property.kind {
             PropertyKind::Scalar(scalar) => {
@@ -246,12 +255,17 @@ fn parse_row(
     }
     match tokens.next() {
         None => Ok(()),
-        Some(extra) => Err(format!(
-            "element '{}' row {row}: more values than the {} properties declared (next: '{}')",
-            element.name,
-            element.properties.len(),
-            String::from_utf8_lossy(&extra[..extra.len().min(40)])
-        )),
+        Some(extra) => Err(PlyError::new(
+            PlyErrorKind::BadValue,
+            format!(
+                "element '{}' row {row}: more values than the {} properties declared (next: '{}')",
+                element.name,
+                element.properties.len(),
+                String::from_utf8_lossy(&extra[..extra.len().min(40)])
+            ),
+        )
+        .in_element(&element.name)
+        .at_row(row)),
     }
 }
 

@@ -2,12 +2,13 @@
 //! parallel work units, list-bearing rows walked one by one, every length
 //! checked against the bytes that remain before anything is reserved.
 
+use super::error::{PlyError, PlyErrorKind, PlyResult};
 use super::header::{Element, Format, Header, PropertyKind};
 use super::scalar::Scalar;
 use super::vertex::{ColumnSource, VertexLayout};
 use crate::cloud::PointCloud;
-use crate::cloud_buffers::{CloudBuffers, CloudSlots};
-use crate::parallel::{self, CHUNK_LEN};
+use crate::cloud::buffers::{CloudBuffers, CloudSlots};
+use crate::kernel::parallel::{self, CHUNK_LEN};
 
 /// Reads the vertex element `vertex` of a binary file and checks that every
 /// other element is complete.
@@ -15,7 +16,7 @@ use crate::parallel::{self, CHUNK_LEN};
 /// # Errors
 /// A message naming the element, row and property where the payload ends
 /// early or holds a negative list length.
-pub(crate) fn read_binary(bytes: &[u8], header: &Header, vertex: usize) -> Result<PointCloud, String> {
+pub(crate) fn read_binary(bytes: &[u8], header: &Header, vertex: usize) -> PlyResult<PointCloud> {
     let big_endian = header.format == Format::BinaryBigEndian;
     let layout = VertexLayout::new(&header.elements[vertex])?;
     let mut offset = header.payload_start;
@@ -38,7 +39,7 @@ pub(crate) fn skip_elements(
     offset: usize,
     elements: &[Element],
     big_endian: bool,
-) -> Result<(), String> {
+) -> PlyResult<()> {
     elements
         .iter()
         .try_fold(offset, |offset, element| {
@@ -48,7 +49,7 @@ pub(crate) fn skip_elements(
 }
 
 /// The offset just past `element`'s rows starting at `offset`.
-fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool) -> Result<usize, String> {
+fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool) -> PlyResult<usize> {
     check_room(bytes, offset, element)?;
     if let Some(size) = element.fixed_row_size() {
         return Ok(offset + size * element.count as usize);
@@ -64,21 +65,26 @@ fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool
 /// Checks that `element.count` rows of at least the element's minimum row
 /// size fit in what remains, so no count can make the reader reserve or
 /// loop for more than the file holds.
-fn check_room(bytes: &[u8], offset: usize, element: &Element) -> Result<(), String> {
+fn check_room(bytes: &[u8], offset: usize, element: &Element) -> PlyResult<()> {
     check_room_for(element, bytes.len().saturating_sub(offset) as u64, offset)
 }
 
 /// [`check_room`] with `remaining` bytes left at `offset`.
-pub(crate) fn check_room_for(element: &Element, remaining: u64, offset: usize) -> Result<(), String> {
+pub(crate) fn check_room_for(element: &Element, remaining: u64, offset: usize) -> PlyResult<()> {
     let needed = (element.min_row_size() as u64).checked_mul(element.count);
     match needed {
         Some(needed) if needed <= remaining => Ok(()),
-        _ => Err(format!(
-            "element '{}' declares {} rows of at least {} bytes but only {remaining} bytes remain at offset {offset}",
-            element.name,
-            element.count,
-            element.min_row_size()
-        )),
+        _ => Err(PlyError::new(
+            PlyErrorKind::CountExceedsBytes,
+            format!(
+                "element '{}' declares {} rows of at least {} bytes but only {remaining} bytes remain at offset {offset}",
+                element.name,
+                element.count,
+                element.min_row_size()
+            ),
+        )
+        .in_element(&element.name)
+        .at_offset(offset)),
     }
 }
 
@@ -92,14 +98,21 @@ fn walk_row(
     row: usize,
     big_endian: bool,
     scalars: &mut Vec<Option<(usize, Scalar)>>,
-) -> Result<usize, String> {
+) -> PlyResult<usize> {
     scalars.clear();
     for property in &element.properties {
         let early_end = || {
-            format!(
-                "element '{}' row {row}: property '{}': payload ends early at offset {offset}",
-                element.name, property.name
+            PlyError::new(
+                PlyErrorKind::Truncated,
+                format!(
+                    "element '{}' row {row}: property '{}': payload ends early at offset {offset}",
+                    element.name, property.name
+                ),
             )
+            .in_element(&element.name)
+            .at_row(row)
+            .at_property(&property.name)
+            .at_offset(offset)
         };
         match property.kind {
             PropertyKind::Scalar(scalar) => {
@@ -115,10 +128,17 @@ fn walk_row(
                 let raw = bytes.get(offset..count_end).ok_or_else(early_end)?;
                 let length = count.decode(raw, big_endian);
                 if length < 0.0 {
-                    return Err(format!(
-                        "element '{}' row {row}: property '{}': negative list length {length}",
-                        element.name, property.name
-                    ));
+                    return Err(PlyError::new(
+                        PlyErrorKind::BadValue,
+                        format!(
+                            "element '{}' row {row}: property '{}': negative list length {length}",
+                            element.name, property.name
+                        ),
+                    )
+                    .in_element(&element.name)
+                    .at_row(row)
+                    .at_property(&property.name)
+                    .at_offset(offset));
                 }
                 offset = (length as usize)
                     .checked_mul(item.size())
@@ -139,7 +159,7 @@ fn read_vertices(
     element: &Element,
     layout: &VertexLayout,
     big_endian: bool,
-) -> Result<(PointCloud, usize), String> {
+) -> PlyResult<(PointCloud, usize)> {
     check_room(bytes, offset, element)?;
     let count = element.count as usize;
     let mut buffers = layout.buffers(count);
@@ -234,7 +254,7 @@ fn decode_walked_rows(
     layout: &VertexLayout,
     big_endian: bool,
     buffers: &mut CloudBuffers,
-) -> Result<usize, String> {
+) -> PlyResult<usize> {
     let mut slots = buffers.all();
     let mut scalars = Vec::with_capacity(element.properties.len());
     for row in 0..element.count as usize {

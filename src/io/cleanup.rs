@@ -5,7 +5,7 @@ use nalgebra::Point3;
 use super::LoadOptions;
 use super::duplicates::duplicate_indices;
 use crate::cloud::PointCloud;
-use crate::parallel;
+use crate::kernel::parallel;
 
 /// Applies `options` to a freshly read cloud, keeping file order and, among
 /// exact duplicates, the first occurrence. Returns the cloud untouched (no

@@ -6,8 +6,8 @@ use std::collections::HashSet;
 
 use nalgebra::Point3;
 
-use crate::parallel;
-use crate::shards::{Place, SHARDS, SKIPPED, ShardOf, Shards, shard_of_words, table_hasher};
+use crate::kernel::parallel;
+use crate::kernel::shards::{Place, SHARDS, SKIPPED, ShardOf, Shards, shard_of_words, table_hasher};
 
 /// The sorted indices of the points (among those for which `considered`
 /// holds) whose position equals that of an earlier considered point.

@@ -12,6 +12,7 @@
 use ply_rs_bw::parser::Parser;
 use ply_rs_bw::ply::{DefaultElement, Encoding, PropertyType};
 
+use super::error::{PlyError, PlyErrorKind, PlyResult};
 use super::scalar::Scalar;
 
 /// The largest header read, in bytes; a longer one is an error, not a hang.
@@ -83,28 +84,38 @@ pub(crate) struct Header {
 ///
 /// # Errors
 /// A message naming the header line (1-based) and what is wrong with it.
-pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, String> {
+pub(crate) fn parse_header(bytes: &[u8]) -> PlyResult<Header> {
     let mut lines = HeaderLines::new(bytes);
-    let magic = lines
-        .next_line()
-        .ok_or("empty input: not a PLY file (no 'ply' magic line)")?;
+    let magic = lines.next_line().ok_or_else(|| {
+        PlyError::new(
+            PlyErrorKind::HeaderSyntax,
+            "empty input: not a PLY file (no 'ply' magic line)",
+        )
+    })?;
     if trim(magic.text) != b"ply" {
-        return Err("line 1: not a PLY file (the first line must be 'ply')".into());
+        return Err(PlyError::new(
+            PlyErrorKind::HeaderSyntax,
+            "line 1: not a PLY file (the first line must be 'ply')",
+        )
+        .at_line(1));
     }
     let cr_only = magic.terminator == b"\r";
     let mut declarations = Declarations::default();
     loop {
         let Some(line) = lines.next_line() else {
-            return Err(format!(
-                "line {}: header ends without 'end_header'",
-                lines.number + 1
-            ));
+            return Err(PlyError::new(
+                PlyErrorKind::HeaderSyntax,
+                format!("line {}: header ends without 'end_header'", lines.number + 1),
+            )
+            .at_line(lines.number + 1));
         };
         let number = lines.number;
         if lines.offset > MAX_HEADER_BYTES {
-            return Err(format!(
-                "line {number}: header longer than {MAX_HEADER_BYTES} bytes without 'end_header'"
-            ));
+            return Err(PlyError::new(
+                PlyErrorKind::TooLarge,
+                format!("line {number}: header longer than {MAX_HEADER_BYTES} bytes without 'end_header'"),
+            )
+            .at_line(number));
         }
         let text = trim(line.text);
         if text.starts_with(b"comment") || text.starts_with(b"obj_info") || text.is_empty() {
@@ -118,7 +129,13 @@ pub(crate) fn parse_header(bytes: &[u8]) -> Result<Header, String> {
             };
             return declarations.into_header(payload_start, number);
         }
-        let text = std::str::from_utf8(text).map_err(|_| format!("line {number}: not ASCII text"))?;
+        let text = std::str::from_utf8(text).map_err(|_| {
+            PlyError::new(
+                PlyErrorKind::HeaderSyntax,
+                format!("line {number}: not ASCII text"),
+            )
+            .at_line(number)
+        })?;
         declarations.push(text, number)?;
     }
 }
@@ -135,12 +152,17 @@ struct Declarations {
 
 impl Declarations {
     /// Adds the declaration `text` found on header line `number`.
-    fn push(&mut self, text: &str, number: usize) -> Result<(), String> {
+    fn push(&mut self, text: &str, number: usize) -> PlyResult<()> {
         let words: Vec<&str> = text.split_ascii_whitespace().collect();
         match words.as_slice() {
             ["element", name, ..] => {
                 if self.element_names.iter().any(|e| e == name) {
-                    return Err(format!("line {number}: element '{name}' declared twice"));
+                    return Err(PlyError::new(
+                        PlyErrorKind::HeaderSyntax,
+                        format!("line {number}: element '{name}' declared twice"),
+                    )
+                    .at_line(number)
+                    .in_element(name));
                 }
                 self.element_names.push((*name).to_string());
                 self.property_names.clear();
@@ -148,9 +170,13 @@ impl Declarations {
             ["property", .., name] => {
                 if self.property_names.iter().any(|p| p == name) {
                     let element = self.element_names.last().map_or("", String::as_str);
-                    return Err(format!(
-                        "line {number}: property '{name}' declared twice in element '{element}'"
-                    ));
+                    return Err(PlyError::new(
+                        PlyErrorKind::HeaderSyntax,
+                        format!("line {number}: property '{name}' declared twice in element '{element}'"),
+                    )
+                    .at_line(number)
+                    .in_element(element)
+                    .at_property(name));
                 }
                 self.property_names.push((*name).to_string());
             }
@@ -163,25 +189,37 @@ impl Declarations {
     }
 
     /// Parses the declarations with `ply-rs-bw` and lays them out in order.
-    fn into_header(self, payload_start: usize, end_line: usize) -> Result<Header, String> {
+    fn into_header(self, payload_start: usize, end_line: usize) -> PlyResult<Header> {
         let normalised = format!("ply\n{}end_header\n", self.text);
         let parsed = Parser::<DefaultElement>::new()
             .read_ply_header(&mut normalised.as_bytes())
             .map_err(|error| match error.line() {
                 Some(line) if line >= 2 && line - 2 < self.line_numbers.len() => {
                     let text = self.text.lines().nth(line - 2).unwrap_or_default();
-                    format!(
-                        "line {}: cannot parse '{}'",
-                        self.line_numbers[line - 2],
-                        shorten(text)
-                    )
+                    let number = self.line_numbers[line - 2];
+                    // A format line that does not parse names a format this
+                    // reader does not know (or no format at all).
+                    let kind = if text.starts_with("format") {
+                        PlyErrorKind::UnsupportedFormat
+                    } else {
+                        PlyErrorKind::HeaderSyntax
+                    };
+                    PlyError::new(kind, format!("line {number}: cannot parse '{}'", shorten(text)))
+                        .at_line(number)
                 }
-                _ => format!("line {end_line}: {}", first_line(&error.to_string())),
+                _ => PlyError::new(
+                    PlyErrorKind::HeaderSyntax,
+                    format!("line {end_line}: {}", first_line(&error.to_string())),
+                )
+                .at_line(end_line),
             })?;
         if parsed.version.major != 1 {
-            return Err(format!(
-                "unsupported PLY version {}.{}",
-                parsed.version.major, parsed.version.minor
+            return Err(PlyError::new(
+                PlyErrorKind::UnsupportedFormat,
+                format!(
+                    "unsupported PLY version {}.{}",
+                    parsed.version.major, parsed.version.minor
+                ),
             ));
         }
         let format = match parsed.encoding {
@@ -198,9 +236,14 @@ impl Declarations {
                     PropertyType::List(count, item) => {
                         let count = Scalar::from(count);
                         if !count.is_integer() {
-                            return Err(format!(
-                                "element '{name}': list '{property_name}' has a non-integer length type"
-                            ));
+                            return Err(PlyError::new(
+                                PlyErrorKind::HeaderSyntax,
+                                format!(
+                                    "element '{name}': list '{property_name}' has a non-integer length type"
+                                ),
+                            )
+                            .in_element(&name)
+                            .at_property(&property_name));
                         }
                         PropertyKind::List {
                             count,
@@ -321,7 +364,7 @@ mod tests {
     fn repeated_property_is_rejected() {
         let bytes =
             b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n";
-        let message = parse_header(bytes).unwrap_err();
+        let message = parse_header(bytes).unwrap_err().message;
         assert_eq!(message, "line 5: property 'x' declared twice in element 'vertex'");
     }
 
@@ -331,12 +374,14 @@ mod tests {
         assert!(
             parse_header(huge)
                 .unwrap_err()
+                .message
                 .starts_with("line 3: cannot parse")
         );
         let negative = b"ply\nformat ascii 1.0\nelement vertex -1\nend_header\n";
         assert!(
             parse_header(negative)
                 .unwrap_err()
+                .message
                 .starts_with("line 3: cannot parse")
         );
     }

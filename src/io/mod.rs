@@ -8,8 +8,9 @@
 //! before or after the vertices, skipped exactly; comments and `obj_info`
 //! anywhere in the header; LF, CRLF and CR line endings.
 //!
-//! Hostile files get an [`Error::Ply`] naming the header line or the element
-//! and row, never a panic: every count is checked against the bytes that
+//! Hostile files get an [`Error::Ply`] holding a [`PlyError`]: its
+//! [`PlyErrorKind`], the header line or the element, row, property and byte
+//! offset, and a message naming them; never a panic: every count is checked against the bytes that
 //! remain before anything is reserved for it. Binary files loaded from a path
 //! are streamed: the vertex rows are read in blocks, so a load needs little
 //! more memory than the cloud it returns.
@@ -29,6 +30,7 @@ mod ascii;
 mod binary;
 mod cleanup;
 mod duplicates;
+mod error;
 mod header;
 mod scalar;
 mod stream;
@@ -39,21 +41,26 @@ use std::fs::File;
 use std::io::{BufWriter, Read, Write};
 use std::path::Path;
 
+pub use error::{PlyError, PlyErrorKind};
+
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
+use error::PlyResult;
 
 /// What [`load_point_cloud_with_options`] drops after reading. Every option
-/// defaults to `true`, as in the SDK.
+/// defaults to `true`, as in the SDK: [`LoadOptions::new`] (or `Default`)
+/// gives the defaults and setters of the fields' names change them.
 ///
 /// ```
-/// let keep_everything = vitreous::io::LoadOptions {
-///     remove_nan_points: false,
-///     remove_infinite_points: false,
-///     remove_duplicated_points: false,
-/// };
+/// let keep_everything = vitreous::io::LoadOptions::new()
+///     .remove_nan_points(false)
+///     .remove_infinite_points(false)
+///     .remove_duplicated_points(false);
+/// assert!(!keep_everything.remove_duplicated_points);
 /// assert_ne!(keep_everything, vitreous::io::LoadOptions::default());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub struct LoadOptions {
     /// Drop points with a NaN coordinate.
     pub remove_nan_points: bool,
@@ -64,13 +71,60 @@ pub struct LoadOptions {
     pub remove_duplicated_points: bool,
 }
 
-impl Default for LoadOptions {
-    fn default() -> Self {
+impl LoadOptions {
+    /// The SDK's defaults: drop NaN, infinite and duplicated points. A
+    /// `const fn`, so that options can be constants.
+    ///
+    /// ```
+    /// const RAW: vitreous::io::LoadOptions = vitreous::io::LoadOptions::new().remove_nan_points(false);
+    /// assert!(RAW.remove_infinite_points && !RAW.remove_nan_points);
+    /// ```
+    #[must_use]
+    pub const fn new() -> Self {
         LoadOptions {
             remove_nan_points: true,
             remove_infinite_points: true,
             remove_duplicated_points: true,
         }
+    }
+
+    /// Sets [`LoadOptions::remove_nan_points`].
+    ///
+    /// ```
+    /// assert!(!vitreous::io::LoadOptions::new().remove_nan_points(false).remove_nan_points);
+    /// ```
+    #[must_use]
+    pub const fn remove_nan_points(mut self, remove: bool) -> Self {
+        self.remove_nan_points = remove;
+        self
+    }
+
+    /// Sets [`LoadOptions::remove_infinite_points`].
+    ///
+    /// ```
+    /// assert!(!vitreous::io::LoadOptions::new().remove_infinite_points(false).remove_infinite_points);
+    /// ```
+    #[must_use]
+    pub const fn remove_infinite_points(mut self, remove: bool) -> Self {
+        self.remove_infinite_points = remove;
+        self
+    }
+
+    /// Sets [`LoadOptions::remove_duplicated_points`].
+    ///
+    /// ```
+    /// assert!(!vitreous::io::LoadOptions::new().remove_duplicated_points(false).remove_duplicated_points);
+    /// ```
+    #[must_use]
+    pub const fn remove_duplicated_points(mut self, remove: bool) -> Self {
+        self.remove_duplicated_points = remove;
+        self
+    }
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions::new()
     }
 }
 
@@ -124,10 +178,7 @@ pub fn load_point_cloud_with_options(path: impl AsRef<Path>, options: &LoadOptio
             path: path.to_path_buf(),
             source,
         })?
-        .map_err(|message| Error::Ply {
-            source_name: path.display().to_string(),
-            message,
-        })?;
+        .map_err(|error| Error::ply(error.from_source(path.display().to_string())))?;
     Ok(cleanup::clean(cloud, options))
 }
 
@@ -167,26 +218,24 @@ pub fn parse_point_cloud(bytes: &[u8], options: &LoadOptions) -> Result<PointClo
 }
 
 fn parse_named(bytes: &[u8], options: &LoadOptions, source_name: &str) -> Result<PointCloud> {
-    let to_error = |message: String| Error::Ply {
-        source_name: source_name.to_string(),
-        message,
-    };
-    let header = header::parse_header(bytes).map_err(|m| to_error(format!("header {m}")))?;
+    let to_error = |error: PlyError| Error::ply(error.from_source(source_name));
+    let header = header::parse_header(bytes).map_err(|error| to_error(error.prefixed("header ")))?;
     let vertex = header
         .elements
         .iter()
         .position(|element| element.name == "vertex")
-        .ok_or_else(|| to_error("no 'vertex' element".into()))?;
+        .ok_or_else(|| to_error(no_vertex_element()))?;
     let cloud = read_payload(bytes, &header, vertex).map_err(to_error)?;
     Ok(cleanup::clean(cloud, options))
 }
 
+/// The fault of a file without a `vertex` element.
+fn no_vertex_element() -> PlyError {
+    PlyError::new(PlyErrorKind::MissingProperty, "no 'vertex' element").in_element("vertex")
+}
+
 /// The vertex element `vertex` of a file held in memory whose header is `header`.
-fn read_payload(
-    bytes: &[u8],
-    header: &header::Header,
-    vertex: usize,
-) -> std::result::Result<PointCloud, String> {
+fn read_payload(bytes: &[u8], header: &header::Header, vertex: usize) -> PlyResult<PointCloud> {
     match header.format {
         header::Format::Ascii => ascii::read_ascii(bytes, header, vertex),
         _ => binary::read_binary(bytes, header, vertex),

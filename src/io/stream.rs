@@ -9,17 +9,19 @@ use std::io::{Read, Seek, SeekFrom};
 use std::path::Path;
 
 use super::binary::{check_room_for, decode_fixed_rows, skip_elements};
+use super::error::{PlyError, PlyErrorKind, PlyResult};
 use super::header::{self, Format, Header, MAX_HEADER_BYTES};
+use super::no_vertex_element;
 use super::vertex::VertexLayout;
 use crate::cloud::PointCloud;
-use crate::parallel::CHUNK_LEN;
+use crate::kernel::parallel::CHUNK_LEN;
 
 /// Bytes of vertex rows read per block (rounded to whole work units).
 const BLOCK_BYTES: usize = 32 << 20;
 
 /// The cloud in the file at `path`, or a message naming where it went wrong
 /// (`Ok(Err(..))`), or an I/O error.
-pub(crate) fn read_file(path: &Path) -> std::io::Result<Result<PointCloud, String>> {
+pub(crate) fn read_file(path: &Path) -> std::io::Result<PlyResult<PointCloud>> {
     let mut file = File::open(path)?;
     let file_len = file.metadata()?.len();
     let mut head = Vec::new();
@@ -32,14 +34,14 @@ pub(crate) fn read_file(path: &Path) -> std::io::Result<Result<PointCloud, Strin
     }
     let header = match header::parse_header(&head) {
         Ok(header) => header,
-        Err(message) => return Ok(Err(format!("header {message}"))),
+        Err(error) => return Ok(Err(error.prefixed("header "))),
     };
     let Some(vertex) = header
         .elements
         .iter()
         .position(|element| element.name == "vertex")
     else {
-        return Ok(Err("no 'vertex' element".into()));
+        return Ok(Err(no_vertex_element()));
     };
     let streamable = header.format != Format::Ascii
         && header.elements[..=vertex]
@@ -62,14 +64,9 @@ fn has_end_header(head: &[u8]) -> bool {
 
 /// Skips the fixed-size elements before the vertices, decodes the vertex
 /// rows block by block, then reads and checks what follows.
-fn stream_vertices(
-    mut file: File,
-    file_len: u64,
-    header: &Header,
-    vertex: usize,
-) -> Result<PointCloud, String> {
+fn stream_vertices(mut file: File, file_len: u64, header: &Header, vertex: usize) -> PlyResult<PointCloud> {
     let big_endian = header.format == Format::BinaryBigEndian;
-    let io_error = |error: std::io::Error| format!("read failed: {error}");
+    let io_error = |error: std::io::Error| PlyError::new(PlyErrorKind::Read, format!("read failed: {error}"));
     let mut position = header.payload_start as u64;
     for element in &header.elements[..vertex] {
         check_room_for(element, file_len.saturating_sub(position), position as usize)?;

@@ -3,9 +3,10 @@
 
 use nalgebra::{Point3, Vector3};
 
+use super::error::{PlyError, PlyErrorKind, PlyResult};
 use super::header::{Element, PropertyKind};
 use super::scalar::Scalar;
-use crate::cloud_buffers::{CloudBuffers, CloudSlots};
+use crate::cloud::buffers::{CloudBuffers, CloudSlots};
 
 /// The vertex properties that make up a point (indices into the element's
 /// property list) and their types.
@@ -22,8 +23,8 @@ impl VertexLayout {
     ///
     /// # Errors
     /// A missing coordinate, or a role property declared as a list.
-    pub(crate) fn new(element: &Element) -> Result<Self, String> {
-        let find = |names: [&str; 3]| -> Result<Option<[(usize, Scalar); 3]>, String> {
+    pub(crate) fn new(element: &Element) -> PlyResult<Self> {
+        let find = |names: [&str; 3]| -> PlyResult<Option<[(usize, Scalar); 3]>> {
             let mut found = [(0, Scalar::U8); 3];
             for (slot, name) in found.iter_mut().zip(names) {
                 let Some(index) = element.properties.iter().position(|p| p.name == name) else {
@@ -32,7 +33,12 @@ impl VertexLayout {
                 match element.properties[index].kind {
                     PropertyKind::Scalar(scalar) => *slot = (index, scalar),
                     PropertyKind::List { .. } => {
-                        return Err(format!("element '{}': property '{name}' is a list", element.name));
+                        return Err(PlyError::new(
+                            PlyErrorKind::MissingProperty,
+                            format!("element '{}': property '{name}' is a list", element.name),
+                        )
+                        .in_element(&element.name)
+                        .at_property(name));
                     }
                 }
             }
@@ -43,11 +49,16 @@ impl VertexLayout {
                 .into_iter()
                 .filter(|name| !element.properties.iter().any(|p| p.name == *name))
                 .collect();
-            format!(
-                "element '{}' has no property {}",
-                element.name,
-                missing.join(", ")
+            PlyError::new(
+                PlyErrorKind::MissingProperty,
+                format!(
+                    "element '{}' has no property {}",
+                    element.name,
+                    missing.join(", ")
+                ),
             )
+            .in_element(&element.name)
+            .at_property(missing[0])
         })?;
         let color = match find(["red", "green", "blue"])? {
             Some(color) => Some(color),

@@ -6,7 +6,7 @@ use std::io::Write;
 
 use super::PlyFormat;
 use crate::cloud::PointCloud;
-use crate::parallel::{self, CHUNK_LEN};
+use crate::kernel::parallel::{self, CHUNK_LEN};
 
 /// Work units encoded before each write.
 const UNITS_PER_BATCH: usize = 8;

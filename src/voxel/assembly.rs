@@ -5,8 +5,8 @@ use nalgebra::{Point3, Vector3};
 
 use super::sums::ShardSums;
 use crate::cloud::PointCloud;
-use crate::cloud_buffers::{CloudBuffers, CloudSlots};
-use crate::parallel;
+use crate::cloud::buffers::{CloudBuffers, CloudSlots};
+use crate::kernel::parallel;
 
 /// One shard's voxels, finished: their first points and output attributes,
 /// in the order of their first points.

@@ -4,8 +4,8 @@
 
 use nalgebra::Point3;
 
-use crate::shards::{Place, SHARD_BITS, ShardOf, shard_of_words};
-use crate::simd;
+use crate::kernel::shards::{Place, SHARD_BITS, ShardOf, shard_of_words};
+use crate::kernel::simd;
 
 /// Bits of a voxel index per axis: a voxel is three `u32` indices, so a grid
 /// may span 2^32 (about 4.3e9) voxels along each axis, 2^96 in all (PCL's

@@ -14,12 +14,12 @@ use nalgebra::Point3;
 use self::assembly::{FinishedShard, assemble};
 use self::grid::{DenseGrid, Grid, INDEX_BITS};
 use self::sums::{Member, ShardSums, SumHashed, sum_dense};
-use crate::bounds::bounding_box;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::parallel;
-use crate::shards::{SHARDS, ShardOf, Shards};
-use crate::simd;
+use crate::kernel::bounds::bounding_box;
+use crate::kernel::parallel;
+use crate::kernel::shards::{SHARDS, ShardOf, Shards};
+use crate::kernel::simd;
 
 /// How the voxels are spread over the shards.
 #[derive(Clone, Copy)]

@@ -7,8 +7,8 @@ use hashbrown::HashTable;
 use nalgebra::{Point3, Vector3};
 
 use super::grid::{DenseGrid, Grid};
-use crate::shards::{self, Shards};
-use crate::simd::Kernel;
+use crate::kernel::shards::{self, Shards};
+use crate::kernel::simd::Kernel;
 
 /// Members whose voxels a shard works out together: a fixed trip count the
 /// compiler unrolls and vectorises.

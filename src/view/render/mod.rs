@@ -30,13 +30,12 @@ use nalgebra::{Point3, Vector3};
 pub use canvas::Picture;
 
 use crate::cloud::PointCloud;
-use crate::footprint::Footprint;
 use crate::plane::Plane;
+use crate::view::colors::{NORMAL_RED, PLANE_GREEN};
+use crate::view::footprint::Footprint;
 
 /// Height of the title band at the top of each half, in pixels.
 const TITLE_BAND: usize = 56;
-const PLANE_GREEN: [u8; 3] = [30, 170, 60];
-const NORMAL_RED: [u8; 3] = [220, 30, 30];
 
 /// One half of a picture: a titled cloud, optionally with a plane.
 #[derive(Debug, Clone, Copy)]
@@ -264,7 +263,11 @@ fn bounds<'a>(clouds: impl Iterator<Item = &'a PointCloud>) -> (Vector3<f64>, Ve
     let mut low = Vector3::repeat(f64::INFINITY);
     let mut high = Vector3::repeat(f64::NEG_INFINITY);
     for cloud in clouds {
-        for point in cloud.positions().iter().filter(|p| crate::cloud::is_finite(p)) {
+        for point in cloud
+            .positions()
+            .iter()
+            .filter(|p| crate::kernel::finite::is_finite(p))
+        {
             let p: Point3<f64> = point.cast();
             low = low.inf(&p.coords);
             high = high.sup(&p.coords);

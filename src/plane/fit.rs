@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
-use crate::parallel;
+use crate::kernel::parallel;
 use crate::plane::Plane;
 
 /// Points whose spread across the plane's second direction is below this

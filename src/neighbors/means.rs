@@ -7,26 +7,15 @@
 //! ones) answers those, widening its search while few remain; a `kiddo` k-d
 //! tree answers whatever is left (clouds of very uneven density). Every
 //! path measures the same f32 distances and sums them the same way
-//! ([`nearest_mean::mean_root`]), so a point's mean does not depend on which
+//! ([`nearest::mean_root`]), so a point's mean does not depend on which
 //! path found it, and none depends on the thread count.
 
-use std::num::NonZeroUsize;
-
-use kiddo::leaf_strategy::VecOfArenas;
-use kiddo::{Eytzinger, KdTree, SquaredEuclidean};
-
-use crate::error::{Error, Result};
-use crate::grid_search::{Pending, Slot, search};
-use crate::mean_slots::MeanSlots;
-use crate::nearest_mean;
-use crate::neighbor_grid::NeighborGrid;
-use crate::neighbor_scale::typical_kth_distance;
-use crate::parallel;
-use crate::wide::Wide;
-
-/// kiddo's immutable tree with leaves of 16 points rather than its default
-/// 32: 14% faster for 21-nearest queries on a 1M-point scan, measured here.
-pub(crate) type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3, 16>;
+use crate::error::Result;
+use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::scale::typical_kth_distance;
+use crate::neighbors::search::{Pending, Slot, search};
+use crate::neighbors::slots::MeanSlots;
+use crate::neighbors::tree::answer_with_tree;
 
 /// Cell size of the first grid, in typical k-th neighbour distances.
 const FINE_CELLS: f64 = 2.0;
@@ -127,39 +116,15 @@ fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
         .collect()
 }
 
-/// Answers the points at the `slots` of the fine grid (input indices
-/// `indices[slot]`) with a k-d tree over all of `points`.
-fn answer_with_tree(
-    points: &[[f32; 3]],
-    indices: &[u32],
-    slots: &[u32],
-    k: usize,
-    means: &MeanSlots,
-) -> Result<()> {
-    let tree: NeighbourTree = KdTree::new_from_slice(points)
-        .map_err(|error| Error::parameter("point_cloud", format!("cannot be indexed: {error:?}")))?;
-    let wanted = NonZeroUsize::new(k + 1).expect("k + 1 > 0");
-    let answers = parallel::map_collect(slots, |&slot| {
-        let neighbors = tree
-            .query(&points[indices[slot as usize] as usize])
-            .nearest_n::<SquaredEuclidean<f32>>(wanted)
-            .execute();
-        let squared: Vec<f32> = neighbors.iter().map(|neighbor| neighbor.distance).collect();
-        nearest_mean::mean_root(Wide::new(false), &squared, k)
-    });
-    for (&slot, mean) in slots.iter().zip(answers) {
-        means.set(slot, mean);
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use nalgebra::Point3;
     use proptest::prelude::*;
 
     use super::*;
-    use crate::bounds::bounding_box;
+    use crate::kernel::bounds::bounding_box;
+    use crate::neighbors::nearest;
+    use crate::neighbors::wide::Wide;
 
     /// Every point's mean by sorting its f32 squared distances to all points.
     fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {
@@ -174,7 +139,7 @@ mod tests {
                     })
                     .collect();
                 squared.sort_by(f32::total_cmp);
-                nearest_mean::mean_root(Wide::new(false), &squared[..=k], k)
+                nearest::mean_root(Wide::new(false), &squared[..=k], k)
             })
             .collect()
     }

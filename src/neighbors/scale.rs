@@ -1,5 +1,5 @@
 //! How far a point's k-th nearest neighbour typically is, estimated cheaply
-//! to size the cells of the [`crate::neighbor_grid::NeighborGrid`].
+//! to size the cells of the [`crate::neighbors::grid::NeighborGrid`].
 //!
 //! The k-th neighbour distance is measured exactly on two evenly strided
 //! subsamples (one four times the other) and extrapolated to the whole cloud
@@ -11,7 +11,7 @@ use std::num::NonZeroUsize;
 
 use kiddo::{KdTree, SquaredEuclidean};
 
-use crate::neighbor_means::NeighbourTree;
+use crate::neighbors::tree::NeighbourTree;
 
 /// Points in the smaller subsample.
 const SMALL_SAMPLE: usize = 4096;

@@ -1,5 +1,5 @@
 //! Large outputs filled in parallel: element-wise maps run block by block in
-//! vectorised kernels ([`crate::simd`]) across rayon's pool in fixed chunks,
+//! vectorised kernels ([`crate::kernel::simd`]) across rayon's pool in fixed chunks,
 //! vectors assembled from pieces of known length, and vectors zeroed unit by
 //! unit just before each unit is written.
 //!
@@ -15,8 +15,8 @@ use std::mem::MaybeUninit;
 
 use bytemuck::Zeroable;
 
-use crate::parallel::{self, CHUNK_LEN};
-use crate::simd::{self, Kernel};
+use crate::kernel::parallel::{self, CHUNK_LEN};
+use crate::kernel::simd::{self, Kernel};
 
 /// Items per vectorised block: a fixed trip count the compiler unrolls.
 const BLOCK_LEN: usize = 16;

@@ -7,8 +7,8 @@
 
 use bytemuck::Zeroable;
 
-use crate::fill;
-use crate::simd::{self, Kernel};
+use crate::kernel::fill;
+use crate::kernel::simd::{self, Kernel};
 
 /// Bits of a shard number.
 pub(crate) const SHARD_BITS: u32 = 8;

@@ -67,7 +67,8 @@ impl Picture {
     /// Writes the picture as PNG.
     ///
     /// # Errors
-    /// Whatever writing to `out` or encoding returns.
+    /// [`Error::Io`](crate::Error::Io) (path `<writer>`) when writing to `out`
+    /// fails; [`Error::Render`](crate::Error::Render) when encoding does.
     ///
     /// ```
     /// let cloud = vitreous::synthetic::engine_parts(100, 1);
@@ -76,14 +77,14 @@ impl Picture {
     /// vitreous::render::render_before_after(&view, &view, 200, 100).write_png(&mut png).unwrap();
     /// assert!(png.starts_with(b"\x89PNG"));
     /// ```
-    pub fn write_png(&self, out: impl Write) -> std::io::Result<()> {
+    pub fn write_png(&self, out: impl Write) -> crate::Result<()> {
         let mut encoder = png::Encoder::new(out, self.width as u32, self.height as u32);
         encoder.set_color(png::ColorType::Rgb);
         encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        let mut writer = encoder.write_header().map_err(png_error)?;
         writer
             .write_image_data(self.pixels.as_flattened())
-            .map_err(std::io::Error::other)
+            .map_err(png_error)
     }
 
     /// Paints a `size` x `size` splat centred at `(x, y)` where it is nearer than what is there.
@@ -139,5 +140,20 @@ impl Picture {
                 }
             }
         }
+    }
+}
+
+/// The crate's error for a PNG encoder's: the writer's I/O errors as
+/// [`Error::Io`](crate::Error::Io), the rest as
+/// [`Error::Render`](crate::Error::Render).
+fn png_error(error: png::EncodingError) -> crate::Error {
+    match error {
+        png::EncodingError::IoError(source) => crate::Error::Io {
+            path: "<writer>".into(),
+            source,
+        },
+        other => crate::Error::Render {
+            source: Box::new(other),
+        },
     }
 }

@@ -2,9 +2,10 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::cloud::{PointCloud, first_non_finite, is_finite};
+use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::parallel;
+use crate::kernel::finite::{first_non_finite, is_finite};
+use crate::kernel::parallel;
 
 impl PointCloud {
     /// The mean position, summed in f64 per work unit and then across units

@@ -8,17 +8,11 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::parallel;
+use crate::kernel::compaction;
+use crate::kernel::parallel;
 use crate::plane::Plane;
-use crate::plane_filter::{NearPlane, check_distance_threshold};
-use crate::plane_fit::{fit_plane, plane_through};
-use crate::selection;
-
-/// The seed the SDK-named [`segment_point_cloud_using_plane`](crate::segment_point_cloud_using_plane) uses.
-pub const SDK_SEED: u64 = 0x5EED_0F7E_1E00;
-
-/// The early-stop confidence the SDK-named function uses.
-pub const SDK_CONFIDENCE: f64 = 0.999;
+use crate::plane::filter::{NearPlane, check_distance_threshold};
+use crate::plane::fit::{fit_plane, plane_through};
 
 /// Points of the random subset every hypothesis is scored on first.
 const SUBSET_LEN: usize = 4096;
@@ -29,30 +23,61 @@ const BATCH_LEN: usize = 64;
 /// Hypotheses counted on every point after the subset round.
 const FINALISTS: usize = 4;
 
-/// Parameters of [`PointCloud::segment_plane`], built up from the threshold.
+/// Parameters of [`PointCloud::segment_plane`]: the required threshold in
+/// [`PlaneSegmentation::new`], the rest by setters of the same names as the
+/// fields, checked when the segmentation runs.
 ///
 /// ```
 /// use vitreous::PlaneSegmentation;
 ///
 /// let params = PlaneSegmentation::new(0.01).sample_size(5).max_iterations(500).seed(7).confidence(0.99);
-/// assert_eq!(params.distance_threshold(), 0.01);
+/// assert_eq!(params.distance_threshold, 0.01);
+/// assert_eq!(params.sample_size, 5);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct PlaneSegmentation {
-    distance_threshold: f64,
-    sample_size: usize,
-    max_iterations: usize,
-    seed: u64,
-    confidence: Option<f64>,
+    /// Inliers lie within this distance of the plane, inclusive (the SDK's
+    /// `distance_threshold`; finite and `> 0`).
+    pub distance_threshold: f64,
+    /// Points per hypothesis (the SDK's `num_initial_points`, at least 3);
+    /// more than 3 are fitted by least squares.
+    pub sample_size: usize,
+    /// The most hypotheses to draw (the SDK's `max_iterations`, `> 0`).
+    pub max_iterations: usize,
+    /// The seed of every random choice.
+    pub seed: u64,
+    /// Stop early once a plane with the best inlier ratio `w` seen so far
+    /// would have been drawn with probability `confidence`: after
+    /// `log(1 - confidence) / log(1 - w^sample_size)` hypotheses (checked
+    /// every 64). `None`: draw all `max_iterations`.
+    pub confidence: Option<f64>,
 }
 
 impl PlaneSegmentation {
+    /// The seed the SDK-named
+    /// [`segment_point_cloud_using_plane`](crate::segment_point_cloud_using_plane) uses.
+    ///
+    /// ```
+    /// assert_eq!(vitreous::PlaneSegmentation::new(1.0).seed, vitreous::PlaneSegmentation::SDK_SEED);
+    /// ```
+    pub const SDK_SEED: u64 = 0x5EED_0F7E_1E00;
+
+    /// The early-stop confidence the SDK-named function uses.
+    ///
+    /// ```
+    /// let sdk = vitreous::PlaneSegmentation::new(1.0).confidence(vitreous::PlaneSegmentation::SDK_CONFIDENCE);
+    /// assert_eq!(sdk.confidence, Some(0.999));
+    /// ```
+    pub const SDK_CONFIDENCE: f64 = 0.999;
+
     /// Inliers lie within `distance_threshold` of the plane (inclusive).
-    /// Defaults: samples of 3 points, 1000 iterations, seed [`SDK_SEED`], no early stop.
+    /// Defaults: samples of 3 points, 1000 iterations, seed
+    /// [`PlaneSegmentation::SDK_SEED`], no early stop.
     ///
     /// ```
     /// let params = vitreous::PlaneSegmentation::new(2.0);
-    /// assert_eq!(params.max_iterations_limit(), 1000);
+    /// assert_eq!(params.max_iterations, 1000);
     /// ```
     #[must_use]
     pub fn new(distance_threshold: f64) -> Self {
@@ -60,16 +85,15 @@ impl PlaneSegmentation {
             distance_threshold,
             sample_size: 3,
             max_iterations: 1000,
-            seed: SDK_SEED,
+            seed: Self::SDK_SEED,
             confidence: None,
         }
     }
 
-    /// Points per hypothesis (the SDK's `num_initial_points`, at least 3); more
-    /// than 3 are fitted by least squares.
+    /// Sets [`PlaneSegmentation::sample_size`].
     ///
     /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(1.0).sample_size(6).sample_size_value(), 6);
+    /// assert_eq!(vitreous::PlaneSegmentation::new(1.0).sample_size(6).sample_size, 6);
     /// ```
     #[must_use]
     pub fn sample_size(mut self, sample_size: usize) -> Self {
@@ -77,10 +101,10 @@ impl PlaneSegmentation {
         self
     }
 
-    /// The most hypotheses to draw (the SDK's `max_iterations`).
+    /// Sets [`PlaneSegmentation::max_iterations`].
     ///
     /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(1.0).max_iterations(50).max_iterations_limit(), 50);
+    /// assert_eq!(vitreous::PlaneSegmentation::new(1.0).max_iterations(50).max_iterations, 50);
     /// ```
     #[must_use]
     pub fn max_iterations(mut self, max_iterations: usize) -> Self {
@@ -88,7 +112,7 @@ impl PlaneSegmentation {
         self
     }
 
-    /// The seed of every random choice.
+    /// Sets [`PlaneSegmentation::seed`].
     ///
     /// ```
     /// let params = vitreous::PlaneSegmentation::new(1.0).seed(3);
@@ -100,59 +124,16 @@ impl PlaneSegmentation {
         self
     }
 
-    /// Stop early once a plane with the best inlier ratio `w` seen so far
-    /// would have been drawn with probability `confidence`: after
-    /// `log(1 - confidence) / log(1 - w^sample_size)` hypotheses (checked
-    /// every 64).
+    /// Sets [`PlaneSegmentation::confidence`] (early stop on).
     ///
     /// ```
     /// let params = vitreous::PlaneSegmentation::new(1.0).confidence(0.99);
-    /// assert_eq!(params.confidence_value(), Some(0.99));
+    /// assert_eq!(params.confidence, Some(0.99));
     /// ```
     #[must_use]
     pub fn confidence(mut self, confidence: f64) -> Self {
         self.confidence = Some(confidence);
         self
-    }
-
-    /// The inlier distance.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(4.0).distance_threshold(), 4.0);
-    /// ```
-    #[must_use]
-    pub fn distance_threshold(&self) -> f64 {
-        self.distance_threshold
-    }
-
-    /// The sample size.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(4.0).sample_size_value(), 3);
-    /// ```
-    #[must_use]
-    pub fn sample_size_value(&self) -> usize {
-        self.sample_size
-    }
-
-    /// The iteration limit.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(4.0).max_iterations_limit(), 1000);
-    /// ```
-    #[must_use]
-    pub fn max_iterations_limit(&self) -> usize {
-        self.max_iterations
-    }
-
-    /// The early-stop confidence, if any.
-    ///
-    /// ```
-    /// assert_eq!(vitreous::PlaneSegmentation::new(4.0).confidence_value(), None);
-    /// ```
-    #[must_use]
-    pub fn confidence_value(&self) -> Option<f64> {
-        self.confidence
     }
 
     fn check(&self, len: usize) -> Result<()> {
@@ -260,18 +241,18 @@ impl PointCloud {
         if ranked.is_empty() {
             // Samples with a non-finite point are skipped like degenerate
             // ones; tell the caller which it was.
-            selection::check_finite(positions)?;
+            compaction::check_finite(positions)?;
             return Err(Error::NoPlaneFound { iterations: drawn });
         }
         let mut best: Option<(usize, Plane)> = None;
         for (_, _, plane) in &ranked {
-            let count = selection::kept_count(positions, &NearPlane::new(plane, threshold))?;
+            let count = compaction::kept_count(positions, &NearPlane::new(plane, threshold))?;
             if best.is_none_or(|(most, _)| count > most) {
                 best = Some((count, *plane));
             }
         }
         let (_, hypothesis) = best.expect("ranked is not empty");
-        let near = |plane: Plane| selection::kept_indices(positions, &NearPlane::new(&plane, threshold));
+        let near = |plane: Plane| compaction::kept_indices(positions, &NearPlane::new(&plane, threshold));
         let hypothesis_inliers = near(hypothesis)?;
         let (plane, inliers) = match fit_plane(positions, &hypothesis_inliers) {
             Some(refit) => (refit, near(refit)?),
@@ -333,7 +314,10 @@ fn draw_hypothesis(
             sample.push(index);
         }
     }
-    if sample.iter().any(|&i| !crate::cloud::is_finite(&positions[i])) {
+    if sample
+        .iter()
+        .any(|&i| !crate::kernel::finite::is_finite(&positions[i]))
+    {
         return None;
     }
     if params.sample_size == 3 {

@@ -9,12 +9,12 @@
 //! Distances are the f32 `(dx² + dy²) + dz²` of kiddo's squared Euclidean
 //! metric, so a point's answer is the same whichever search finds it.
 
-use crate::mean_slots::MeanSlots;
-use crate::near_candidates::Candidates;
-use crate::nearest_mean::{Selection, nearest_mean};
-use crate::neighbor_grid::NeighborGrid;
-use crate::parallel;
-use crate::simd::{Kernel, dispatch};
+use crate::kernel::parallel;
+use crate::kernel::simd::{Kernel, dispatch};
+use crate::neighbors::candidates::Candidates;
+use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::nearest::{Selection, nearest_mean};
+use crate::neighbors::slots::MeanSlots;
 
 /// Query points per work unit.
 const QUERIES_PER_TASK: usize = 4096;

@@ -13,7 +13,7 @@
 
 use std::ops::Range;
 
-use crate::parallel::{self, CHUNK_LEN};
+use crate::kernel::parallel::{self, CHUNK_LEN};
 
 /// Bits of one digit.
 const DIGIT_BITS: u32 = 8;

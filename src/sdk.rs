@@ -5,13 +5,13 @@
 
 use nalgebra::{Point3, Vector3};
 
+use crate::cloud::Partition;
 use crate::cloud::PointCloud;
 use crate::error::Result;
 use crate::noise::{WhiteNoise, check_standard_deviation};
 use crate::outliers::OutlierRemoval;
-use crate::partition::Partition;
+use crate::plane::PlaneSegmentation;
 use crate::plane::{Plane, unit_normal};
-use crate::segmentation::{PlaneSegmentation, SDK_CONFIDENCE, SDK_SEED};
 
 /// Projects every point onto the plane through `point` with normal
 /// `plane_normal` (any non-zero length). See [`PointCloud::project_onto_plane`].
@@ -130,7 +130,7 @@ pub fn filter_point_cloud_using_plane_defined_by_point_normal_proximity(
     plane_normal: impl Into<Vector3<f64>>,
     distance_threshold: f64,
 ) -> Result<PointCloud> {
-    let plane = Plane::from_point_normal(plane_point, plane_normal).map_err(rename_point("plane_point"))?;
+    let plane = Plane::from_named_point_normal(plane_point.into(), "plane_point", plane_normal.into())?;
     point_cloud.filter_by_plane_distance(&plane, distance_threshold)
 }
 
@@ -199,8 +199,8 @@ pub fn calculate_point_cloud_centroid(point_cloud: &PointCloud) -> Result<Point3
 /// `keep_outliers`, every other point) and its coefficients `[a, b, c, d]`
 /// (unit normal, `d >= 0`: facing the origin). See [`PointCloud::segment_plane`].
 ///
-/// Uses the fixed seed [`SDK_SEED`](crate::segmentation::SDK_SEED) and stops
-/// early at confidence [`SDK_CONFIDENCE`](crate::segmentation::SDK_CONFIDENCE)
+/// Uses the fixed seed [`PlaneSegmentation::SDK_SEED`] and stops
+/// early at confidence [`PlaneSegmentation::SDK_CONFIDENCE`]
 /// (at most `max_iterations` hypotheses), so the same call gives the same
 /// plane every time. `num_initial_points > 3` fits each sample by least squares.
 ///
@@ -228,8 +228,8 @@ pub fn segment_point_cloud_using_plane(
     let params = PlaneSegmentation::new(distance_threshold)
         .sample_size(num_initial_points)
         .max_iterations(max_iterations)
-        .seed(SDK_SEED)
-        .confidence(SDK_CONFIDENCE);
+        .seed(PlaneSegmentation::SDK_SEED)
+        .confidence(PlaneSegmentation::SDK_CONFIDENCE);
     let fit = point_cloud.segment_plane(&params)?;
     let points = if keep_outliers {
         Partition::from_kept(fit.inliers, point_cloud.len()).removed
@@ -263,7 +263,7 @@ pub fn filter_point_cloud_using_voxel_downsampling(
 
 /// Drops the points whose mean distance to their `num_neighbors` nearest
 /// neighbours exceeds the global mean by more than `standard_deviation_ratio`
-/// (sample) standard deviations. See [`PointCloud::statistical_outliers`].
+/// (sample) standard deviations. See [`PointCloud::statistical_inlier_indices`].
 ///
 /// # Errors
 /// `num_neighbors` 0 or not below the point count, `standard_deviation_ratio`
@@ -293,16 +293,5 @@ fn fresh_noise(add_white_noise: bool, white_noise_standard_deviation: f64) -> Re
         return Ok(None);
     }
     let seed = rand::RngExt::random(&mut rand::rng());
-    WhiteNoise::new(white_noise_standard_deviation, seed).map(Some)
-}
-
-/// Renames the `point` parameter of a plane error to the skill's own name.
-fn rename_point(name: &'static str) -> impl Fn(crate::Error) -> crate::Error {
-    move |error| match error {
-        crate::Error::InvalidParameter {
-            name: "point",
-            message,
-        } => crate::Error::InvalidParameter { name, message },
-        other => other,
-    }
+    Ok(Some(WhiteNoise::new(white_noise_standard_deviation, seed)))
 }

@@ -1,16 +1,16 @@
 //! Points sorted into a uniform grid of cubic cells, for the k-nearest
-//! search of [`crate::grid_search`].
+//! search of [`crate::neighbors::search`].
 //!
 //! Cell keys are row-major (x fastest), so the cells of a block that share
 //! a y and a z are one contiguous run of the sorted points. Within a cell,
 //! points follow the Morton order of 8 x 8 x 8 sub-cells, so consecutive
 //! queries are close and each one's reach is a good guess for the next.
 
-use crate::fill::{self, ElementMap};
-use crate::parallel;
-use crate::radix_sort;
-use crate::simd;
-use crate::wide::LANES;
+use crate::kernel::fill::{self, ElementMap};
+use crate::kernel::parallel;
+use crate::kernel::simd;
+use crate::neighbors::radix_sort;
+use crate::neighbors::wide::LANES;
 
 /// At most 2^18 cells along an axis, so a cell key and its sub-cell fit 64 bits.
 const MAX_CELL_BITS: u32 = 18;

@@ -10,8 +10,8 @@
 //! came in. Sorting a few dozen values per point took longer than measuring
 //! all the distances.
 
-use crate::near_candidates::Candidates;
-use crate::wide::Wide;
+use crate::neighbors::candidates::Candidates;
+use crate::neighbors::wide::Wide;
 
 /// The thresholds tried at once, as multiples of a guessed squared reach.
 const RUNGS: [f32; 8] = [0.7, 0.8, 0.9, 1.0, 1.1, 1.25, 1.45, 1.7];

@@ -2,11 +2,12 @@
 
 use nalgebra::{Point3, Vector3};
 
-use crate::cloud::{PointCloud, first_non_finite, is_finite, non_finite_error};
+use crate::cloud::PointCloud;
 use crate::error::Result;
-use crate::fill::{self, ElementMap};
+use crate::kernel::fill::{self, ElementMap};
+use crate::kernel::finite::{first_non_finite, is_finite, non_finite_error};
+use crate::kernel::parallel;
 use crate::noise::WhiteNoise;
-use crate::parallel;
 use crate::plane::Plane;
 
 impl PointCloud {
@@ -19,8 +20,10 @@ impl PointCloud {
     /// normal. An empty cloud gives an empty cloud.
     ///
     /// # Errors
-    /// [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) naming the first
-    /// NaN or infinite position.
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming
+    /// `white_noise_standard_deviation` unless the noise's standard deviation
+    /// is finite and `>= 0`; [`Error::NonFinitePoint`](crate::Error::NonFinitePoint)
+    /// naming the first NaN or infinite position.
     ///
     /// ```
     /// use nalgebra::Point3;
@@ -57,7 +60,7 @@ impl PointCloud {
     ///
     /// let cloud = PointCloud::new(vec![Point3::new(0.0, 0.0, 3.0); 4]);
     /// let plane = Plane::from_point_normal([0.0, 0.0, 1.0], [0.0, 0.0, 1.0])?;
-    /// let noisy = cloud.into_projected_onto_plane(&plane, Some(WhiteNoise::new(0.01, 7)?))?;
+    /// let noisy = cloud.into_projected_onto_plane(&plane, Some(WhiteNoise::new(0.01, 7)))?;
     /// assert!(noisy.positions().iter().all(|p| (p.z - 1.0).abs() < 0.1));
     /// # Ok::<(), vitreous::Error>(())
     /// ```
@@ -66,6 +69,9 @@ impl PointCloud {
         plane: &Plane,
         noise: Option<WhiteNoise>,
     ) -> Result<PointCloud> {
+        if let Some(noise) = &noise {
+            noise.check()?;
+        }
         match noise {
             None => fill::map_in_place(self.positions_mut(), &Projection(*plane))
                 .map_err(|index| non_finite_error(self.positions(), index))?,

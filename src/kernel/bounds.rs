@@ -3,10 +3,10 @@
 
 use nalgebra::Point3;
 
-use crate::cloud::{first_non_finite, is_finite, is_non_finite};
 use crate::error::Result;
-use crate::parallel;
-use crate::simd::{self, Kernel};
+use crate::kernel::finite::{first_non_finite, is_finite, is_non_finite};
+use crate::kernel::parallel;
+use crate::kernel::simd::{self, Kernel};
 
 /// Coordinates per block: sixteen points, so that lane `i` always holds axis
 /// `i % 3` and each lane keeps its own running minimum and maximum.

@@ -6,11 +6,12 @@
 
 use nalgebra::Point3;
 
-use crate::cloud::{PointCloud, first_non_finite, is_finite};
+use crate::cloud::PointCloud;
 use crate::error::Result;
-use crate::fill::{self, Piece};
-use crate::parallel::{self, CHUNK_LEN};
-use crate::simd::{self, Kernel};
+use crate::kernel::fill::{self, Piece};
+use crate::kernel::finite::{first_non_finite, is_finite};
+use crate::kernel::parallel::{self, CHUNK_LEN};
+use crate::kernel::simd::{self, Kernel};
 
 /// Survivors staged on the stack before they are copied out.
 const STAGE_LEN: usize = 256;

@@ -1,12 +1,15 @@
 //! The [`Plane`] type: a unit normal and an offset, held in f64.
 
+pub(crate) mod filter;
+mod fit;
+mod projection;
+mod segmentation;
+
 use nalgebra::{Point3, Vector3};
 
-use crate::error::{Error, Result};
+pub use segmentation::{PlaneFit, PlaneSegmentation};
 
-/// Normals (or `[a, b, c]` coefficient vectors) shorter than this are rejected
-/// as too close to zero to define a direction.
-pub const MIN_NORMAL_LENGTH: f64 = 1e-12;
+use crate::error::{Error, Result};
 
 /// A plane `n · p + d = 0` with a unit normal `n`, held in f64.
 ///
@@ -35,11 +38,21 @@ pub struct Plane {
 }
 
 impl Plane {
+    /// Normals (or `[a, b, c]` coefficient vectors) shorter than this are
+    /// rejected as too close to zero to define a direction.
+    ///
+    /// ```
+    /// use vitreous::Plane;
+    ///
+    /// assert!(Plane::from_point_normal([0.0; 3], [0.0, 0.0, Plane::MIN_NORMAL_LENGTH / 2.0]).is_err());
+    /// ```
+    pub const MIN_NORMAL_LENGTH: f64 = 1e-12;
+
     /// The plane through `point` with normal `normal` (any non-zero length).
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `plane_normal` when the normal is
-    /// non-finite or shorter than [`MIN_NORMAL_LENGTH`], and naming `point`
+    /// non-finite or shorter than [`Plane::MIN_NORMAL_LENGTH`], and naming `point`
     /// when the point is non-finite.
     ///
     /// ```
@@ -51,11 +64,20 @@ impl Plane {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn from_point_normal(point: impl Into<Point3<f64>>, normal: impl Into<Vector3<f64>>) -> Result<Self> {
-        let point = point.into();
-        let normal = unit_normal(normal.into(), "plane_normal")?;
+        Self::from_named_point_normal(point.into(), "point", normal.into())
+    }
+
+    /// [`Plane::from_point_normal`] whose errors call the point
+    /// `point_name`, as the SDK function at hand names it.
+    pub(crate) fn from_named_point_normal(
+        point: Point3<f64>,
+        point_name: &'static str,
+        normal: Vector3<f64>,
+    ) -> Result<Self> {
+        let normal = unit_normal(normal, "plane_normal")?;
         if !point.iter().all(|v| v.is_finite()) {
             return Err(Error::parameter(
-                "point",
+                point_name,
                 format!("must be finite, got {:?}", point.coords.as_slice()),
             ));
         }
@@ -70,7 +92,7 @@ impl Plane {
     ///
     /// # Errors
     /// [`Error::InvalidParameter`] naming `plane_coefficients` when any value
-    /// is non-finite or `(a, b, c)` is shorter than [`MIN_NORMAL_LENGTH`].
+    /// is non-finite or `(a, b, c)` is shorter than [`Plane::MIN_NORMAL_LENGTH`].
     ///
     /// ```
     /// use vitreous::Plane;
@@ -88,11 +110,12 @@ impl Plane {
             ));
         }
         let length = stable_length(&Vector3::new(a, b, c));
-        if length < MIN_NORMAL_LENGTH {
+        if length < Plane::MIN_NORMAL_LENGTH {
             return Err(Error::parameter(
                 "plane_coefficients",
                 format!(
-                    "must have a non-zero normal (a, b, c) of length >= {MIN_NORMAL_LENGTH:e}, got {coefficients:?}"
+                    "must have a non-zero normal (a, b, c) of length >= {:e}, got {coefficients:?}",
+                    Plane::MIN_NORMAL_LENGTH
                 ),
             ));
         }
@@ -210,11 +233,12 @@ pub(crate) fn unit_normal(normal: Vector3<f64>, parameter: &'static str) -> Resu
         ));
     }
     let length = stable_length(&normal);
-    if length < MIN_NORMAL_LENGTH {
+    if length < Plane::MIN_NORMAL_LENGTH {
         return Err(Error::parameter(
             parameter,
             format!(
-                "must be a non-zero vector of length >= {MIN_NORMAL_LENGTH:e}, got {:?}",
+                "must be a non-zero vector of length >= {:e}, got {:?}",
+                Plane::MIN_NORMAL_LENGTH,
                 normal.as_slice()
             ),
         ));

@@ -4,18 +4,16 @@
 //! under `output/`, and a blueprint showing the two side by side.
 
 use crate::cloud::PointCloud;
-use crate::footprint::Footprint;
+use crate::error::{Error, Result};
 use crate::plane::Plane;
-
-/// The green of the plane rectangle and the red of its normal.
-const PLANE_GREEN: [u8; 3] = [30, 170, 60];
-const NORMAL_RED: [u8; 3] = [220, 30, 30];
+use crate::view::colors::{NORMAL_RED, PLANE_GREEN};
+use crate::view::footprint::Footprint;
 
 /// Logs `input` (with `plane`, if any) and `output` to `recording`, and sends
 /// a blueprint of two 3D views, "input" and "output", side by side.
 ///
 /// # Errors
-/// Whatever the recording stream reports.
+/// [`Error::Rerun`] with whatever the recording stream reports.
 ///
 /// ```
 /// use vitreous::{Plane, synthetic};
@@ -35,15 +33,21 @@ pub fn log_before_after(
     plane: Option<&Plane>,
     output: &PointCloud,
     output_name: &str,
-) -> rerun::RecordingStreamResult<()> {
+) -> Result<()> {
     use rerun::blueprint::{Blueprint, BlueprintActivation, Horizontal, Spatial3DView};
     let layout = Horizontal::new([
         Spatial3DView::new("input").with_origin("input").into(),
         Spatial3DView::new(output_name).with_origin("output").into(),
     ]);
-    Blueprint::new(layout).send(recording, BlueprintActivation::default())?;
-    recording.log("input/points", &points(input))?;
-    recording.log("output/points", &points(output))?;
+    Blueprint::new(layout)
+        .send(recording, BlueprintActivation::default())
+        .map_err(Error::rerun)?;
+    recording
+        .log("input/points", &points(input))
+        .map_err(Error::rerun)?;
+    recording
+        .log("output/points", &points(output))
+        .map_err(Error::rerun)?;
     if let Some((plane, footprint)) = plane.and_then(|plane| Some((plane, Footprint::of(plane, input)?))) {
         let corner = |s: f64, t: f64| {
             let p = footprint.at(s, t).cast::<f32>();
@@ -56,17 +60,21 @@ pub fn log_before_after(
             corner(0.0, 1.0),
             corner(0.0, 0.0),
         ];
-        recording.log(
-            "input/plane",
-            &rerun::LineStrips3D::new([outline]).with_colors([color(PLANE_GREEN)]),
-        )?;
+        recording
+            .log(
+                "input/plane",
+                &rerun::LineStrips3D::new([outline]).with_colors([color(PLANE_GREEN)]),
+            )
+            .map_err(Error::rerun)?;
         let normal = plane.normal().cast::<f32>() * (0.3 * footprint.size() as f32);
-        recording.log(
-            "input/plane_normal",
-            &rerun::Arrows3D::from_vectors([[normal.x, normal.y, normal.z]])
-                .with_origins([corner(0.5, 0.5)])
-                .with_colors([color(NORMAL_RED)]),
-        )?;
+        recording
+            .log(
+                "input/plane_normal",
+                &rerun::Arrows3D::from_vectors([[normal.x, normal.y, normal.z]])
+                    .with_origins([corner(0.5, 0.5)])
+                    .with_colors([color(NORMAL_RED)]),
+            )
+            .map_err(Error::rerun)?;
     }
     Ok(())
 }

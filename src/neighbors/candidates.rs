@@ -8,7 +8,7 @@
 
 use std::ops::Range;
 
-use crate::wide::{LANES, Wide};
+use crate::neighbors::wide::{LANES, Wide};
 
 /// A block's candidates, packed into three padded columns.
 pub(crate) struct Candidates<'a> {

@@ -4,7 +4,7 @@
 use nalgebra::{Point3, Vector3};
 
 use crate::cloud::PointCloud;
-use crate::parallel::{self, CHUNK_LEN};
+use crate::kernel::parallel::{self, CHUNK_LEN};
 
 /// A cloud's attributes being filled in: positions, and normals and colours
 /// if it has them, all of one length.

@@ -4,8 +4,8 @@ use nalgebra::Point3;
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
+use crate::kernel::compaction::{self, PointTest};
 use crate::plane::Plane;
-use crate::selection::{self, PointTest};
 
 impl PointCloud {
     /// The points within `distance_threshold` of `plane` on either side
@@ -31,7 +31,7 @@ impl PointCloud {
     /// ```
     pub fn filter_by_plane_distance(&self, plane: &Plane, distance_threshold: f64) -> Result<PointCloud> {
         check_distance_threshold(distance_threshold)?;
-        selection::kept_cloud(self, &NearPlane::new(plane, distance_threshold))
+        compaction::kept_cloud(self, &NearPlane::new(plane, distance_threshold))
     }
 
     /// The sorted indices [`PointCloud::filter_by_plane_distance`] keeps.
@@ -50,7 +50,7 @@ impl PointCloud {
     /// ```
     pub fn plane_distance_indices(&self, plane: &Plane, distance_threshold: f64) -> Result<Vec<usize>> {
         check_distance_threshold(distance_threshold)?;
-        selection::kept_indices(self.positions(), &NearPlane::new(plane, distance_threshold))
+        compaction::kept_indices(self.positions(), &NearPlane::new(plane, distance_threshold))
     }
 
     /// The points on one side of `plane`: with `keep_positive_side`, those with
@@ -71,7 +71,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn filter_by_plane_side(&self, plane: &Plane, keep_positive_side: bool) -> Result<PointCloud> {
-        selection::kept_cloud(self, &PlaneSide::new(plane, keep_positive_side))
+        compaction::kept_cloud(self, &PlaneSide::new(plane, keep_positive_side))
     }
 
     /// The sorted indices [`PointCloud::filter_by_plane_side`] keeps.
@@ -89,7 +89,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn plane_side_indices(&self, plane: &Plane, keep_positive_side: bool) -> Result<Vec<usize>> {
-        selection::kept_indices(self.positions(), &PlaneSide::new(plane, keep_positive_side))
+        compaction::kept_indices(self.positions(), &PlaneSide::new(plane, keep_positive_side))
     }
 }
 

@@ -2,8 +2,8 @@
 
 use crate::cloud::PointCloud;
 use crate::error::Result;
-use crate::fill;
-use crate::parallel;
+use crate::kernel::fill;
+use crate::kernel::parallel;
 
 /// The kept and removed points of a filter, as sorted indices into its input.
 ///

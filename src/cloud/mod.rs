@@ -1,9 +1,18 @@
 //! The [`PointCloud`] type.
 
+pub(crate) mod buffers;
+mod centroid;
+mod interop;
+mod partition;
+#[cfg(feature = "serde")]
+mod serialization;
+
 use nalgebra::{Point3, Vector3};
 
+pub use partition::Partition;
+
 use crate::error::{Error, Result};
-use crate::parallel;
+use crate::kernel::parallel;
 
 /// The parts of a [`PointCloud`]: positions, normals and colours.
 pub type CloudParts = (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[u8; 3]>>);
@@ -28,7 +37,7 @@ pub type CloudParts = (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
-    serde(try_from = "crate::serde_support::CloudFields")
+    serde(try_from = "crate::cloud::serialization::CloudFields")
 )]
 pub struct PointCloud {
     positions: Vec<Point3<f32>>,
@@ -242,62 +251,5 @@ fn check_length(attribute: &'static str, expected: usize, got: usize) -> Result<
             expected,
             got,
         })
-    }
-}
-
-/// Whether all three coordinates are finite. Branch-free, from the exponent
-/// bits, so that it vectorises inside the kernels (a chain of
-/// `f32::is_finite` joined by `&&` does not).
-#[inline(always)]
-pub(crate) fn is_finite(point: &Point3<f32>) -> bool {
-    !(is_non_finite(point.x) | is_non_finite(point.y) | is_non_finite(point.z))
-}
-
-/// Whether `value` is NaN or infinite: all its exponent bits are set.
-#[inline(always)]
-pub(crate) fn is_non_finite(value: f32) -> bool {
-    const EXPONENT: u32 = 0x7f80_0000;
-    value.to_bits() & EXPONENT == EXPONENT
-}
-
-/// The error for the first non-finite position, given per-chunk results in
-/// chunk order whose `Err` holds the index of a chunk's first non-finite point.
-pub(crate) fn first_non_finite<R>(
-    positions: &[Point3<f32>],
-    results: Vec<std::result::Result<R, usize>>,
-) -> Result<Vec<R>> {
-    results
-        .into_iter()
-        .map(|result| result.map_err(|index| non_finite_error(positions, index)))
-        .collect()
-}
-
-/// The error for the non-finite position at `index`.
-pub(crate) fn non_finite_error(positions: &[Point3<f32>], index: usize) -> Error {
-    Error::NonFinitePoint {
-        index,
-        position: positions[index].into(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn non_finite_test_matches_the_standard_library() {
-        for value in [
-            0.0,
-            -0.0,
-            1.0,
-            f32::MAX,
-            f32::MIN_POSITIVE,
-            1e-45,
-            f32::NAN,
-            f32::INFINITY,
-        ] {
-            assert_eq!(is_non_finite(value), !value.is_finite(), "{value}");
-            assert_eq!(is_non_finite(-value), !value.is_finite(), "{value}");
-        }
     }
 }

@@ -1,0 +1,31 @@
+//! The exact k-nearest engine: every point's mean distance to its k nearest
+//! other points, found on uniform grids with a k-d tree for what they leave.
+//!
+//! The layers, each using only those below it:
+//! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
+//!   cannot settle to a coarse grid and then to the tree.
+//! - [`search`]: one pass of queries over a grid: each query measured against
+//!   the block of cells around its own, answered when no point outside the
+//!   block can be nearer.
+//! - [`grid`]: the points sorted into cells ([`radix_sort`]) and gathered
+//!   into coordinate columns; [`scale`] estimates its cell size.
+//! - [`candidates`], [`nearest`], [`wide`]: a block's points packed into
+//!   padded columns, the k + 1 smallest distances selected without sorting,
+//!   and the vectorised loops (AVX-512 with a scalar twin) under both.
+//! - [`slots`]: where the parallel tasks record their answers; [`tree`]: the
+//!   `kiddo` fallback.
+//!
+//! Every path measures the same f32 squared distances and sums the roots in
+//! exact fixed point, so a point's answer does not depend on which path found
+//! it or on the thread count.
+
+pub(crate) mod candidates;
+pub(crate) mod grid;
+pub(crate) mod means;
+pub(crate) mod nearest;
+pub(crate) mod radix_sort;
+pub(crate) mod scale;
+pub(crate) mod search;
+pub(crate) mod slots;
+pub(crate) mod tree;
+pub(crate) mod wide;
