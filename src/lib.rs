@@ -86,6 +86,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod check;
 mod cloud;
 mod error;
 pub mod io;

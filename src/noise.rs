@@ -4,7 +4,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::error::{Error, Result};
+use crate::check;
+use crate::error::Result;
 
 /// Independent Gaussian noise N(0, σ²) on every coordinate, from a seed.
 ///
@@ -68,14 +69,7 @@ impl WhiteNoise {
 
 /// Checks the SDK's `white_noise_standard_deviation` parameter.
 pub(crate) fn check_standard_deviation(standard_deviation: f64) -> Result<()> {
-    if standard_deviation.is_finite() && standard_deviation >= 0.0 {
-        Ok(())
-    } else {
-        Err(Error::parameter(
-            "white_noise_standard_deviation",
-            format!("must be finite and >= 0, got {standard_deviation}"),
-        ))
-    }
+    check::non_negative("white_noise_standard_deviation", standard_deviation)
 }
 
 /// Draws the noise of one work unit.

@@ -2,9 +2,12 @@
 //! nearest other points (see [`crate::neighbors::means`]) against the global
 //! mean plus a multiple of the standard deviation of those means.
 
+use std::convert::Infallible;
+
 use nalgebra::Point3;
 
-use crate::cloud::PointCloud;
+use crate::check;
+use crate::cloud::{PointCloud, mean_of};
 use crate::error::{Error, Result};
 use crate::kernel::bounds::bounding_box;
 use crate::kernel::fill;
@@ -84,12 +87,7 @@ impl PointCloud {
     pub fn statistical_inlier_indices(&self, params: &OutlierRemoval) -> Result<Vec<usize>> {
         let k = params.num_neighbors;
         let ratio = params.standard_deviation_ratio;
-        if !(ratio.is_finite() && ratio > 0.0) {
-            return Err(Error::parameter(
-                "standard_deviation_ratio",
-                format!("must be finite and > 0, got {ratio}"),
-            ));
-        }
+        check::positive("standard_deviation_ratio", ratio)?;
         if k == 0 || k >= self.len().max(1) {
             return Err(Error::parameter(
                 "num_neighbors",
@@ -182,13 +180,7 @@ fn within_limit(found: &NeighborMeans, limit: f64) -> Vec<usize> {
 /// measured about the cloud's centroid.
 fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<NeighborMeans> {
     let (low, high) = bounding_box(positions)?;
-    let sums = parallel::map_chunks(positions, |_, chunk| {
-        chunk
-            .iter()
-            .map(|p| p.coords.cast::<f64>())
-            .sum::<nalgebra::Vector3<f64>>()
-    });
-    let centroid = sums.iter().sum::<nalgebra::Vector3<f64>>() / positions.len() as f64;
+    let Ok(centroid) = mean_of(positions, |_, p| Ok::<_, Infallible>(p.coords.cast::<f64>()));
     let centred: Vec<[f32; 3]> = parallel::map_collect(positions, |p| {
         (p.coords.cast::<f64>() - centroid).cast::<f32>().into()
     });

@@ -4,7 +4,7 @@ use nalgebra::{Point3, Vector3};
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::kernel::finite::{first_non_finite, is_finite};
+use crate::kernel::finite::{is_finite, non_finite_error};
 use crate::kernel::parallel;
 
 impl PointCloud {
@@ -28,19 +28,38 @@ impl PointCloud {
             });
         }
         let positions = self.positions();
-        let results = parallel::map_chunks(positions, |chunk_index, chunk| {
-            let start = chunk_index * parallel::CHUNK_LEN;
-            let mut sum = Vector3::<f64>::zeros();
-            for (offset, point) in chunk.iter().enumerate() {
-                if !is_finite(point) {
-                    return Err(start + offset);
-                }
-                sum += point.coords.cast::<f64>();
+        let mean = mean_of(positions, |index, point| {
+            if is_finite(point) {
+                Ok(point.coords.cast::<f64>())
+            } else {
+                Err(index)
             }
-            Ok(sum)
         });
-        let sums = first_non_finite(positions, results)?;
-        let total: Vector3<f64> = sums.iter().sum();
-        Ok(Point3::from(total / positions.len() as f64))
+        mean.map(Point3::from)
+            .map_err(|index| non_finite_error(positions, index))
     }
+}
+
+/// The f64 mean of `term(index, item)` over the (non-empty) `items`, or the
+/// first error in index order. Summed per work unit, then across units in
+/// order, so the same whatever the thread count: the cloud's centroid, the
+/// centring of the neighbour search and the plane fits all use it, so the
+/// same points always give the same mean.
+pub(crate) fn mean_of<T: Sync, E: Send>(
+    items: &[T],
+    term: impl Fn(usize, &T) -> std::result::Result<Vector3<f64>, E> + Sync + Send,
+) -> std::result::Result<Vector3<f64>, E> {
+    let sums = parallel::map_chunks(items, |chunk_index, chunk| {
+        let start = chunk_index * parallel::CHUNK_LEN;
+        let mut sum = Vector3::<f64>::zeros();
+        for (offset, item) in chunk.iter().enumerate() {
+            sum += term(start + offset, item)?;
+        }
+        Ok(sum)
+    });
+    let mut total = Vector3::<f64>::zeros();
+    for sum in sums {
+        total += sum?;
+    }
+    Ok(total / items.len() as f64)
 }

@@ -9,6 +9,7 @@ mod serialization;
 
 use nalgebra::{Point3, Vector3};
 
+pub(crate) use centroid::mean_of;
 pub use partition::Partition;
 
 use crate::error::{Error, Result};

@@ -2,8 +2,9 @@
 
 use nalgebra::Point3;
 
+use crate::check;
 use crate::cloud::PointCloud;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::kernel::compaction::{self, PointTest};
 use crate::plane::Plane;
 
@@ -30,7 +31,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn filter_by_plane_distance(&self, plane: &Plane, distance_threshold: f64) -> Result<PointCloud> {
-        check_distance_threshold(distance_threshold)?;
+        check::positive("distance_threshold", distance_threshold)?;
         compaction::kept_cloud(self, &NearPlane::new(plane, distance_threshold))
     }
 
@@ -49,7 +50,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn plane_distance_indices(&self, plane: &Plane, distance_threshold: f64) -> Result<Vec<usize>> {
-        check_distance_threshold(distance_threshold)?;
+        check::positive("distance_threshold", distance_threshold)?;
         compaction::kept_indices(self.positions(), &NearPlane::new(plane, distance_threshold))
     }
 
@@ -135,17 +136,5 @@ impl PointTest for PlaneSide {
     #[inline(always)]
     fn keep(&self, point: &Point3<f32>) -> bool {
         (self.plane.signed_distance_f32(point) >= 0.0) == self.keep_positive_side
-    }
-}
-
-/// Checks the SDK's `distance_threshold` parameter.
-pub(crate) fn check_distance_threshold(distance_threshold: f64) -> Result<()> {
-    if distance_threshold.is_finite() && distance_threshold > 0.0 {
-        Ok(())
-    } else {
-        Err(Error::parameter(
-            "distance_threshold",
-            format!("must be finite and > 0, got {distance_threshold}"),
-        ))
     }
 }

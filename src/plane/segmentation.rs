@@ -6,12 +6,13 @@ use nalgebra::Point3;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::kernel::compaction;
 use crate::kernel::parallel;
 use crate::plane::Plane;
-use crate::plane::filter::{NearPlane, check_distance_threshold};
+use crate::plane::filter::NearPlane;
 use crate::plane::fit::{fit_plane, plane_through};
 
 /// Points of the random subset every hypothesis is scored on first.
@@ -137,7 +138,7 @@ impl PlaneSegmentation {
     }
 
     fn check(&self, len: usize) -> Result<()> {
-        check_distance_threshold(self.distance_threshold)?;
+        check::positive("distance_threshold", self.distance_threshold)?;
         if self.sample_size < 3 {
             return Err(Error::parameter(
                 "num_initial_points",

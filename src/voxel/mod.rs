@@ -14,6 +14,7 @@ use nalgebra::Point3;
 use self::assembly::{FinishedShard, assemble};
 use self::grid::{DenseGrid, Grid, INDEX_BITS};
 use self::sums::{Member, ShardSums, SumHashed, sum_dense};
+use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::kernel::bounds::bounding_box;
@@ -61,12 +62,7 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn voxel_downsample(&self, voxel_size: f64) -> Result<PointCloud> {
-        if !(voxel_size.is_finite() && voxel_size > 0.0) {
-            return Err(Error::parameter(
-                "voxel_size",
-                format!("must be finite and > 0, got {voxel_size}"),
-            ));
-        }
+        check::positive("voxel_size", voxel_size)?;
         let positions = self.positions();
         if positions.is_empty() {
             return Ok(self.clone());
