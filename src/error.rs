@@ -125,8 +125,8 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     /// An [`Error::Ply`] of `error`.
-    pub(crate) fn ply(error: crate::io::PlyError) -> Self {
-        Error::Ply(Box::new(error))
+    pub(crate) fn ply(error: Box<crate::io::PlyError>) -> Self {
+        Error::Ply(error)
     }
 
     /// An [`Error::Rerun`] of the SDK's `error`.

@@ -3,55 +3,63 @@
 //! Point-cloud processing for robotics perception, in pure Rust: the skills of
 //! the Telekinesis `vitreous` Python SDK under the same names and argument
 //! order, run locally, in parallel, with no cap on the number of points.
-//!
-//! ## Quick start
+//! Every skill is an idiomatic method (on [`PointCloud`] or a type of its
+//! own) and, under its SDK name, a free function that checks the SDK's
+//! parameters and calls that method.
 //!
 //! ```
-//! use nalgebra::Point3;
-//! use vitreous::{PointCloud, filter_point_cloud_using_plane_proximity,
-//!                project_point_cloud_to_plane_defined_by_point_normal};
+//! use vitreous::{OutlierRemoval, PlaneSegmentation, synthetic};
 //!
-//! let cloud = PointCloud::new(vec![
-//!     Point3::new(0.0, 0.0, 0.2),
-//!     Point3::new(1.0, 0.0, 3.0),
-//! ]);
-//! let flat = project_point_cloud_to_plane_defined_by_point_normal(
-//!     &cloud, [0.0, 0.0, 0.0], [0.0, 0.0, 1.0], false, 0.0)?;
-//! assert!(flat.positions().iter().all(|p| p.z == 0.0));
+//! let scan = synthetic::tabletop_cans(20_000, 1);
+//! let clean = scan.remove_statistical_outliers(&OutlierRemoval::new(20, 2.0))?;
+//! let table = clean.segment_plane(&PlaneSegmentation::new(4.0).confidence(0.999))?;
+//! let flat = clean.project_onto_plane(&table.plane, None)?;
+//! assert_eq!(flat.len(), clean.len());
 //!
-//! let near_floor = filter_point_cloud_using_plane_proximity(&cloud, [0.0, 0.0, 1.0, 0.0], 0.5)?;
-//! assert_eq!(near_floor.len(), 1);
+//! // The SDK's name and argument order for the same segmentation:
+//! let (inliers, [a, b, c, d]) = vitreous::segment_point_cloud_using_plane(&clean, 4.0, 3, 1000, false)?;
+//! assert!(inliers.len() > clean.len() / 3 && (a * a + b * b + c * c - 1.0).abs() < 1e-9 && d.is_finite());
 //! # Ok::<(), vitreous::Error>(())
 //! ```
 //!
-//! ## Python name → Rust name
+//! ## The skills by category
 //!
-//! | Python SDK | vitreous free function | idiomatic method |
+//! | category | SDK name | idiomatic |
 //! |---|---|---|
-//! | `project_point_cloud_to_plane_defined_by_point_normal` | [`project_point_cloud_to_plane_defined_by_point_normal`] | [`PointCloud::project_onto_plane`] with [`Plane::from_point_normal`] |
-//! | `project_point_cloud_to_plane` | [`project_point_cloud_to_plane`] | [`PointCloud::project_onto_plane`] with [`Plane::from_coefficients`] |
-//! | `filter_point_cloud_using_plane_proximity` | [`filter_point_cloud_using_plane_proximity`] | [`PointCloud::filter_by_plane_distance`], [`PointCloud::plane_distance_indices`] |
-//! | `filter_point_cloud_using_plane_defined_by_point_normal_proximity` | [`filter_point_cloud_using_plane_defined_by_point_normal_proximity`] | [`PointCloud::filter_by_plane_distance`] |
-//! | `filter_point_cloud_using_plane_splitting` | [`filter_point_cloud_using_plane_splitting`] | [`PointCloud::filter_by_plane_side`], [`PointCloud::plane_side_indices`] |
-//! | `calculate_plane_normal` | [`calculate_plane_normal`] | [`Plane::normal`] |
-//! | `calculate_point_cloud_centroid` | [`calculate_point_cloud_centroid`] | [`PointCloud::centroid`] |
-//! | `segment_point_cloud_using_plane` | [`segment_point_cloud_using_plane`] | [`PointCloud::segment_plane`] with [`PlaneSegmentation`] |
-//! | `filter_point_cloud_using_voxel_downsampling` | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
-//! | `filter_point_cloud_using_statistical_outlier_removal` | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] |
-//! | `io.load_point_cloud` | [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] for any reader |
-//! | `io.save_point_cloud` | [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] for any writer |
+//! | plane | [`project_point_cloud_to_plane_defined_by_point_normal`], [`project_point_cloud_to_plane`] | [`PointCloud::project_onto_plane`], [`PointCloud::into_projected_onto_plane`] with [`Plane`] and [`WhiteNoise`] |
+//! | plane | [`filter_point_cloud_using_plane_proximity`], [`filter_point_cloud_using_plane_defined_by_point_normal_proximity`] | [`PointCloud::filter_by_plane_distance`], [`PointCloud::plane_distance_indices`] |
+//! | plane | [`filter_point_cloud_using_plane_splitting`] | [`PointCloud::filter_by_plane_side`], [`PointCloud::plane_side_indices`] |
+//! | plane | [`segment_point_cloud_using_plane`] | [`PointCloud::segment_plane`] with [`PlaneSegmentation`], giving a [`PlaneFit`] |
+//! | plane | [`calculate_plane_normal`] | [`Plane::normal`] |
+//! | cloud | [`calculate_point_cloud_centroid`] | [`PointCloud::centroid`] |
+//! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
+//! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
+//! | outliers | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] with [`OutlierRemoval`] |
+//! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
+//! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
-//! ## Semantics
+//! Building blocks: [`PointCloud`] (positions, optional normals and colours,
+//! always of one length), [`Plane`] (always a unit normal),
+//! [`Partition`] (both sides of a filter), [`Error`] and [`Result`],
+//! [`synthetic`] (the seeded scenes of the examples, tests and benches).
 //!
-//! - **Units**: whatever the cloud is in; thresholds, points and noise are in
-//!   the same units.
+//! ## Conventions
+//!
+//! - **Parameters**: options types take their required values in `new` and
+//!   the rest by setters named as their public fields, which carry the SDK's
+//!   parameter names; values are checked when the skill runs, and a bad one
+//!   is an [`Error::InvalidParameter`] naming the SDK parameter.
+//! - **Index forms** return the ascending indices of the kept points;
+//!   [`Partition::from_kept`] gives both sides.
+//! - **Units** are the cloud's own: thresholds, points and noise are in the
+//!   same units.
 //! - **Planes** are normalised on construction: `[a, b, c, d]` is divided by
 //!   `|(a, b, c)|` and a point-normal plane takes the unit normal, so scaling
 //!   the coefficients by any `k != 0` changes nothing (except, for splitting,
 //!   which side is positive when `k < 0`). A zero, near-zero
-//!   (< [`plane::MIN_NORMAL_LENGTH`]) or non-finite normal is an error.
-//! - **Numerics**: distances and projections are computed in f64 from the f32
-//!   positions and rounded once to f32.
+//!   (< [`Plane::MIN_NORMAL_LENGTH`]) or non-finite normal is an error.
+//! - **Numerics**: distances, projections, sums and fits are computed in f64
+//!   from the f32 positions and rounded once to f32.
 //! - **Proximity** is inclusive on both sides: `|n · p + d| <= distance_threshold`.
 //!   **Splitting** keeps `n · p + d >= 0` (plane included) for the positive
 //!   side and `< 0` for the other.
@@ -61,12 +69,15 @@
 //! - **NaN policy**: a cloud with a NaN or infinite position is rejected with
 //!   [`Error::NonFinitePoint`] naming the first such index, found in the same
 //!   pass as the work. An empty cloud gives an empty result; the centroid of
-//!   an empty cloud is an error.
+//!   an empty cloud is an error. Loading drops non-finite points by default.
 //! - **Determinism**: work is split into fixed-size chunks, never by thread
 //!   count, so results are the same bytes with one thread, many, or the
 //!   `rayon` feature off. Seeded noise ([`WhiteNoise`]) draws chunk *k* from
 //!   ChaCha8 stream *k*; the SDK-named projections draw a fresh seed per call,
 //!   as the SDK does.
+//! - **Hostile files**: a malformed PLY file is an [`Error::Ply`] whose
+//!   [`io::PlyError`] says what kind of fault and where, never a panic and
+//!   never an allocation the file's bytes cannot back.
 //!
 //! ## Interop
 //! [`PointCloud::positions_flat`] (and `normals_flat`, `colors_flat`) view
@@ -79,7 +90,8 @@
 //!   everything runs serially with identical output.
 //! - `render`: the `render` module draws before/after pictures of a skill as PNG.
 //! - `rerun`: the `rerun_log` module logs a skill's input (with its plane) and
-//!   output to the Rerun viewer in two views, with the official `rerun` SDK.
+//!   output to the Rerun viewer in two views, with the official `rerun` SDK
+//!   (which needs Rust 1.95; the default features need 1.93).
 //! - `serde`: `Serialize` and `Deserialize` for [`PointCloud`] and [`Plane`];
 //!   deserialising checks the same invariants as the constructors.
 
@@ -108,6 +120,7 @@ pub use view::rerun_log;
 
 pub use cloud::{CloudParts, Partition, PointCloud};
 pub use error::{Error, Result};
+pub use neighbors::index::{Neighbor, NeighborIndex, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
 pub use outliers::OutlierRemoval;
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};

@@ -2,16 +2,14 @@
 //! nearest other points (see [`crate::neighbors::means`]) against the global
 //! mean plus a multiple of the standard deviation of those means.
 
-use std::convert::Infallible;
-
 use nalgebra::Point3;
 
 use crate::check;
-use crate::cloud::{PointCloud, mean_of};
+use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::kernel::bounds::bounding_box;
 use crate::kernel::fill;
 use crate::kernel::parallel;
+use crate::neighbors::centred::Centred;
 use crate::neighbors::means::{self, NeighborMeans};
 
 /// Parameters of statistical outlier removal
@@ -54,7 +52,7 @@ impl OutlierRemoval {
 
 impl PointCloud {
     /// The indices of the points statistical outlier removal keeps, ascending
-    /// (see [`Partition::from_kept`] for both sides).
+    /// (see [`Partition::from_kept`](crate::Partition::from_kept) for both sides).
     ///
     /// For each point, the mean Euclidean (not squared) distance to its
     /// `num_neighbors` nearest other points is found exactly on uniform grids
@@ -66,8 +64,9 @@ impl PointCloud {
     /// `n - 1`, as PCL) of those means, points whose mean distance is
     /// `<= m + standard_deviation_ratio * s` are kept. Distances are computed
     /// about the cloud's centroid, so clouds far from the origin lose no
-    /// precision. Working memory peaks at about 63 bytes a point beyond the
-    /// cloud (measured 60.7 at 1M points and 62.5 at 4M).
+    /// precision. Working memory beyond the cloud is linear in the point
+    /// count: a centred copy of the positions, the grid's columns, keys and
+    /// ids, and one mean per point.
     ///
     /// # Errors
     /// `num_neighbors` 0 or not below the point count; `standard_deviation_ratio`
@@ -179,14 +178,8 @@ fn within_limit(found: &NeighborMeans, limit: f64) -> Vec<usize> {
 /// Every point's mean distance to its `k` nearest other points, in f64,
 /// measured about the cloud's centroid.
 fn mean_neighbor_distances(positions: &[Point3<f32>], k: usize) -> Result<NeighborMeans> {
-    let (low, high) = bounding_box(positions)?;
-    let Ok(centroid) = mean_of(positions, |_, p| Ok::<_, Infallible>(p.coords.cast::<f64>()));
-    let centred: Vec<[f32; 3]> = parallel::map_collect(positions, |p| {
-        (p.coords.cast::<f64>() - centroid).cast::<f32>().into()
-    });
-    let centred_low = [0, 1, 2].map(|axis| low[axis] - centroid[axis]);
-    let centred_high = [0, 1, 2].map(|axis| high[axis] - centroid[axis]);
-    means::mean_neighbor_distances(&centred, centred_low, centred_high, k)
+    let centred = Centred::of(positions)?;
+    means::mean_neighbor_distances(&centred.points, centred.low, centred.high, k)
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 //! Statistical outlier removal against scipy's k-d tree on the real scans in
-//! `../shared/data/real/` (the issue: at 1M points PCL and scipy agree).
+//! `../shared/data/real/` (where, at 1M points, PCL and scipy agree).
 //! `.ci/run` installs scipy, so under CI this test must run; elsewhere it
 //! skips with a message when Python or scipy is missing.
 

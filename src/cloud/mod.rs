@@ -2,6 +2,7 @@
 
 pub(crate) mod buffers;
 mod centroid;
+pub(crate) mod compaction;
 mod interop;
 mod partition;
 #[cfg(feature = "serde")]

@@ -37,7 +37,7 @@ pub(crate) fn read_ascii(bytes: &[u8], header: &Header, vertex: usize) -> PlyRes
     Ok(cloud.unwrap_or_else(|| PointCloud::new(Vec::new())))
 }
 
-fn early_end(element: &Element, row: usize) -> PlyError {
+fn early_end(element: &Element, row: usize) -> Box<PlyError> {
     PlyError::new(
         PlyErrorKind::Truncated,
         format!(

@@ -91,9 +91,10 @@ impl fmt::Display for PlyError {
 impl std::error::Error for PlyError {}
 
 impl PlyError {
-    /// A fault of `kind` described by `message`, at no position yet.
-    pub(crate) fn new(kind: PlyErrorKind, message: impl Into<String>) -> Self {
-        PlyError {
+    /// A fault of `kind` described by `message`, at no position yet (boxed,
+    /// as the reader's results carry it, so that they stay small).
+    pub(crate) fn new(kind: PlyErrorKind, message: impl Into<String>) -> Box<Self> {
+        Box::new(PlyError {
             source_name: String::new(),
             kind,
             line: None,
@@ -102,51 +103,51 @@ impl PlyError {
             property: None,
             offset: None,
             message: message.into(),
-        }
+        })
     }
 
     /// At header line `line`.
-    pub(crate) fn at_line(mut self, line: usize) -> Self {
+    pub(crate) fn at_line(mut self: Box<Self>, line: usize) -> Box<Self> {
         self.line = Some(line);
         self
     }
 
     /// In the element named `element`.
-    pub(crate) fn in_element(mut self, element: &str) -> Self {
+    pub(crate) fn in_element(mut self: Box<Self>, element: &str) -> Box<Self> {
         self.element = Some(element.to_string());
         self
     }
 
     /// At row `row` of its element.
-    pub(crate) fn at_row(mut self, row: usize) -> Self {
+    pub(crate) fn at_row(mut self: Box<Self>, row: usize) -> Box<Self> {
         self.row = Some(row as u64);
         self
     }
 
     /// At the property named `property`.
-    pub(crate) fn at_property(mut self, property: &str) -> Self {
+    pub(crate) fn at_property(mut self: Box<Self>, property: &str) -> Box<Self> {
         self.property = Some(property.to_string());
         self
     }
 
     /// At byte `offset` of the file.
-    pub(crate) fn at_offset(mut self, offset: usize) -> Self {
+    pub(crate) fn at_offset(mut self: Box<Self>, offset: usize) -> Box<Self> {
         self.offset = Some(offset as u64);
         self
     }
 
     /// The message with `prefix` before it (`header ` for header faults).
-    pub(crate) fn prefixed(mut self, prefix: &str) -> Self {
+    pub(crate) fn prefixed(mut self: Box<Self>, prefix: &str) -> Box<Self> {
         self.message.insert_str(0, prefix);
         self
     }
 
     /// Named after the input it came from.
-    pub(crate) fn from_source(mut self, source_name: impl Into<String>) -> Self {
+    pub(crate) fn from_source(mut self: Box<Self>, source_name: impl Into<String>) -> Box<Self> {
         self.source_name = source_name.into();
         self
     }
 }
 
 /// Results of the PLY reader's internals.
-pub(crate) type PlyResult<T> = std::result::Result<T, PlyError>;
+pub(crate) type PlyResult<T> = std::result::Result<T, Box<PlyError>>;

@@ -218,7 +218,7 @@ pub fn parse_point_cloud(bytes: &[u8], options: &LoadOptions) -> Result<PointClo
 }
 
 fn parse_named(bytes: &[u8], options: &LoadOptions, source_name: &str) -> Result<PointCloud> {
-    let to_error = |error: PlyError| Error::ply(error.from_source(source_name));
+    let to_error = |error: Box<PlyError>| Error::ply(error.from_source(source_name));
     let header = header::parse_header(bytes).map_err(|error| to_error(error.prefixed("header ")))?;
     let vertex = header
         .elements
@@ -230,7 +230,7 @@ fn parse_named(bytes: &[u8], options: &LoadOptions, source_name: &str) -> Result
 }
 
 /// The fault of a file without a `vertex` element.
-fn no_vertex_element() -> PlyError {
+fn no_vertex_element() -> Box<PlyError> {
     PlyError::new(PlyErrorKind::MissingProperty, "no 'vertex' element").in_element("vertex")
 }
 

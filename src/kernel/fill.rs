@@ -102,8 +102,7 @@ where
 /// cache in one sequential pass, so that scattered writes to the unit (a
 /// counting sort's) then hit the cache. A vector zeroed up front (`calloc`)
 /// has had its lines evicted again by the time they are written, and each
-/// scattered write to a line not yet fetched waits for it: at 1M points the
-/// shards' record stores took twice as long that way, zeroing included.
+/// scattered write to a line not yet fetched waits for it.
 pub(crate) fn zeroed_in_units<T, R, F>(len: usize, unit_len: usize, fill: F) -> (Vec<T>, Vec<R>)
 where
     T: Zeroable + Send,

@@ -1,7 +1,7 @@
 //! Crate-private machinery shared by the skills: parallel work units,
 //! run-time SIMD dispatch, filling large outputs in place (the crate's one
-//! `unsafe` file), sharding, bounding boxes, compaction of kept points and
-//! finiteness tests.
+//! `unsafe` file), sharding, bounding boxes and finiteness tests. It knows
+//! no skill and no cloud: everything else may build on it.
 //!
 //! # The determinism contract
 //! Every skill gives the same bytes for the same inputs and seed whatever the
@@ -34,7 +34,6 @@
 //!   work whose result does not depend on the split.
 
 pub(crate) mod bounds;
-pub(crate) mod compaction;
 pub(crate) mod fill;
 pub(crate) mod finite;
 pub(crate) mod parallel;

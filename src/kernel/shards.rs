@@ -25,9 +25,9 @@ const BLOCK_LEN: usize = 16;
 
 /// Items per work unit of the scatter: few enough that a unit's items, their
 /// places and their records (16k points: 192 + 64 + 320 KB for the voxels)
-/// stay in a core's L2 cache while they are scattered. Measured at 1M points
-/// against units of 64k and 32k items (whose working set outgrows L2), and
-/// 8k (more, shorter runs for the work per shard): 16k was the fastest.
+/// stay in a core's L2 cache while they are scattered; longer units outgrow
+/// L2, shorter ones leave more, shorter runs for the work per shard.
+/// Re-tune with the `voxel_downsample` bench.
 pub(crate) const UNIT_LEN: usize = 1 << 14;
 
 /// Where an item goes: its shard, below [`SHARDS`] or [`SKIPPED`], and a

@@ -144,11 +144,99 @@ impl NeighborGrid {
         self.ids
     }
 
+    /// The cell coordinates of the cell holding `point`, clamped to the
+    /// grid (a point outside it takes the nearest edge cell).
+    pub(crate) fn cell_of(&self, point: [f32; 3]) -> [u64; 3] {
+        [0, 1, 2].map(|axis| {
+            let offset = (f64::from(point[axis]) - self.low[axis]) / self.cell_size;
+            // In f64, clamped before the conversion, as `CellIndexer::key`
+            // assigns the grid's own points.
+            offset.clamp(0.0, (self.dims[axis] - 1) as f64) as u64
+        })
+    }
+
+    /// Calls `run` with each row's run of point positions in the block of
+    /// cells within `radius` cells of the cell at `coordinates`, advancing
+    /// one cursor per row (`cursors` holds `(2 radius + 1)^2` of them, `None`
+    /// before the first block): consecutive blocks move a few cells, so the
+    /// cursors stay in cache.
+    #[inline(always)]
+    pub(crate) fn for_each_block_run(
+        &self,
+        coordinates: [u64; 3],
+        radius: u64,
+        cursors: &mut [Option<usize>],
+        mut run: impl FnMut(std::ops::Range<usize>),
+    ) {
+        let [nx, ny, nz] = self.dims;
+        let low_x = coordinates[0].saturating_sub(radius);
+        let high_x = (coordinates[0] + radius).min(nx - 1);
+        let side = 2 * radius + 1;
+        for z in coordinates[2].saturating_sub(radius)..=(coordinates[2] + radius).min(nz - 1) {
+            for y in coordinates[1].saturating_sub(radius)..=(coordinates[1] + radius).min(ny - 1) {
+                let row = ((z + radius - coordinates[2]) * side + (y + radius - coordinates[1])) as usize;
+                let row_start = (z * ny + y) * nx;
+                let at = advance(&self.cell_keys, cursors[row], row_start + low_x);
+                cursors[row] = Some(at);
+                let end = advance(&self.cell_keys, Some(at), row_start + high_x + 1);
+                run(self.cell_starts[at] as usize..self.cell_starts[end] as usize);
+            }
+        }
+    }
+
+    /// The planes bounding the block within `radius` cells of the cell at
+    /// `coordinates`, per axis (low, high); infinite on a side where the grid
+    /// has no cell beyond.
+    #[inline(always)]
+    pub(crate) fn block_faces(&self, coordinates: [u64; 3], radius: u64) -> [(f64, f64); 3] {
+        [0, 1, 2].map(|axis| {
+            let cell = coordinates[axis];
+            let low = if cell > radius {
+                self.low[axis] + (cell - radius) as f64 * self.cell_size
+            } else {
+                f64::NEG_INFINITY
+            };
+            let high = if cell + radius + 1 < self.dims[axis] {
+                self.low[axis] + (cell + radius + 1) as f64 * self.cell_size
+            } else {
+                f64::INFINITY
+            };
+            (low, high)
+        })
+    }
+
+    /// Whether the block within `radius` cells of the cell at `coordinates`
+    /// covers the whole grid.
+    pub(crate) fn block_covers_grid(&self, coordinates: [u64; 3], radius: u64) -> bool {
+        (0..3).all(|axis| coordinates[axis] <= radius && coordinates[axis] + radius + 1 >= self.dims[axis])
+    }
+
     /// The cell coordinates of an occupied cell's key.
     pub(crate) fn cell_coordinates(&self, key: u64) -> [u64; 3] {
         let [nx, ny, _] = self.dims;
         [key % nx, key / nx % ny, key / (nx * ny)]
     }
+}
+
+/// The first position at or after `from` (the start when `None`) of the
+/// ascending `keys` whose key is `>= target`, by galloping from `from`: the
+/// cursors move a few cells at a time, so this stays in cache.
+#[inline(always)]
+fn advance(keys: &[u64], from: Option<usize>, target: u64) -> usize {
+    let Some(at) = from else {
+        return keys.partition_point(|&key| key < target);
+    };
+    let mut low = at;
+    let mut step = 1;
+    while low < keys.len() && keys[low] < target {
+        let high = (low + step).min(keys.len());
+        if high == keys.len() || keys[high] >= target {
+            return low + 1 + keys[low + 1..high].partition_point(|&key| key < target);
+        }
+        low = high;
+        step *= 2;
+    }
+    low
 }
 
 /// The distinct cells of points `sorted` by cell (`cell_of` each), where

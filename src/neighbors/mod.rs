@@ -1,7 +1,13 @@
-//! The exact k-nearest engine: every point's mean distance to its k nearest
-//! other points, found on uniform grids with a k-d tree for what they leave.
+//! The exact neighbour search: [`index::NeighborIndex`] (public: k nearest,
+//! radius and hybrid queries with indices) and the outlier removal's engine
+//! (every point's mean distance to its k nearest other points), both on the
+//! same uniform grid of centred coordinates, with a k-d tree for what the
+//! grid's nearby cells cannot settle.
 //!
 //! The layers, each using only those below it:
+//! - [`index`]: the public index. Gathers the runs of a block of cells per
+//!   query cell, ranks candidates by (squared distance, index) packed in a
+//!   `u64`, widens the block or asks the tree when the block cannot settle.
 //! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
 //!   cannot settle to a coarse grid and then to the tree.
 //! - [`search`]: one pass of queries over a grid: each query measured against
@@ -13,14 +19,16 @@
 //!   padded columns, the k + 1 smallest distances selected without sorting,
 //!   and the vectorised loops (AVX-512 with a scalar twin) under both.
 //! - [`slots`]: where the parallel tasks record their answers; [`tree`]: the
-//!   `kiddo` fallback.
+//!   `kiddo` fallback; [`centred`]: the coordinates every layer measures.
 //!
 //! Every path measures the same f32 squared distances and sums the roots in
 //! exact fixed point, so a point's answer does not depend on which path found
 //! it or on the thread count.
 
 pub(crate) mod candidates;
+pub(crate) mod centred;
 pub(crate) mod grid;
+pub(crate) mod index;
 pub(crate) mod means;
 pub(crate) mod nearest;
 pub(crate) mod radix_sort;

@@ -5,9 +5,9 @@
 //! whose digit is the same for every value are skipped.
 //!
 //! It sorts the neighbour grid's keys: 32 bits of cell and sub-cell above
-//! the point index, so four 8-bit passes (the 1M-point grid was built in
-//! 31 ms with rayon's comparison sort of the whole `u64`, 23 ms with this).
-//! Being stable, it leaves values with equal sorting bits in their input
+//! the point index, so four 8-bit passes, where a comparison sort would
+//! compare the whole `u64` (the `statistical_outliers` bench shows the
+//! grid's share). Being stable, it leaves values with equal sorting bits in their input
 //! order, whatever the thread count, which is what the grid needs of it:
 //! `rdst`, the radix sort crate, is unstable.
 

@@ -133,7 +133,7 @@ impl Kernel for SearchTask<'_> {
                 cell = Some(own);
                 let coordinates = grid.cell_coordinates(grid.cell_keys[own]);
                 gather_block(grid, coordinates, self.radius, &mut cursors, &mut scratch);
-                faces = block_faces(grid, coordinates, self.radius);
+                faces = grid.block_faces(coordinates, self.radius);
             }
             if scratch.candidates.len() <= self.k {
                 isolated.push(position);
@@ -176,70 +176,14 @@ fn gather_block(
     cursors: &mut [Option<usize>],
     scratch: &mut Scratch,
 ) {
-    let [nx, ny, nz] = grid.dims;
     scratch.candidates.clear();
-    let low_x = coordinates[0].saturating_sub(radius);
-    let high_x = (coordinates[0] + radius).min(nx - 1);
-    let side = 2 * radius + 1;
-    for z in coordinates[2].saturating_sub(radius)..=(coordinates[2] + radius).min(nz - 1) {
-        for y in coordinates[1].saturating_sub(radius)..=(coordinates[1] + radius).min(ny - 1) {
-            let row = ((z + radius - coordinates[2]) * side + (y + radius - coordinates[1])) as usize;
-            let row_start = (z * ny + y) * nx;
-            let at = advance(&grid.cell_keys, cursors[row], row_start + low_x);
-            cursors[row] = Some(at);
-            let end = advance(&grid.cell_keys, Some(at), row_start + high_x + 1);
-            let points = grid.cell_starts[at] as usize..grid.cell_starts[end] as usize;
-            scratch.candidates.add(points);
-        }
-    }
+    grid.for_each_block_run(coordinates, radius, cursors, |run| scratch.candidates.add(run));
     scratch.candidates.seal();
-}
-
-/// The first position at or after `from` (the start when `None`) of the
-/// ascending `keys` whose key is `>= target`, by galloping from `from`: the
-/// cursors move a few cells at a time, so this stays in cache.
-#[inline(always)]
-fn advance(keys: &[u64], from: Option<usize>, target: u64) -> usize {
-    let Some(at) = from else {
-        return keys.partition_point(|&key| key < target);
-    };
-    let mut low = at;
-    let mut step = 1;
-    while low < keys.len() && keys[low] < target {
-        let high = (low + step).min(keys.len());
-        if high == keys.len() || keys[high] >= target {
-            return low + 1 + keys[low + 1..high].partition_point(|&key| key < target);
-        }
-        low = high;
-        step *= 2;
-    }
-    low
-}
-
-/// The planes bounding the block within `radius` cells of the cell at
-/// `coordinates`, per axis (low, high); infinite on a side where the grid
-/// has no cell beyond.
-#[inline(always)]
-fn block_faces(grid: &NeighborGrid, coordinates: [u64; 3], radius: u64) -> [(f64, f64); 3] {
-    [0, 1, 2].map(|axis| {
-        let cell = coordinates[axis];
-        let low = if cell > radius {
-            grid.low[axis] + (cell - radius) as f64 * grid.cell_size
-        } else {
-            f64::NEG_INFINITY
-        };
-        let high = if cell + radius + 1 < grid.dims[axis] {
-            grid.low[axis] + (cell + radius + 1) as f64 * grid.cell_size
-        } else {
-            f64::INFINITY
-        };
-        (low, high)
-    })
 }
 
 /// The distance from `query` to the nearest of the block's `faces`.
 #[inline(always)]
-fn inside_distance(query: [f32; 3], faces: &[(f64, f64); 3]) -> f64 {
+pub(crate) fn inside_distance(query: [f32; 3], faces: &[(f64, f64); 3]) -> f64 {
     (0..3)
         .map(|axis| {
             let at = f64::from(query[axis]);
@@ -250,7 +194,7 @@ fn inside_distance(query: [f32; 3], faces: &[(f64, f64); 3]) -> f64 {
 
 /// The f32 squared distances that are surely shorter than `distance`.
 #[inline(always)]
-fn squared_limit(distance: f64) -> f32 {
+pub(crate) fn squared_limit(distance: f64) -> f32 {
     below_f32(distance * distance * (1.0 - FACE_MARGIN))
 }
 

@@ -13,7 +13,8 @@ use crate::neighbors::slots::MeanSlots;
 use crate::neighbors::wide::Wide;
 
 /// kiddo's immutable tree with leaves of 16 points rather than its default
-/// 32: 14% faster for 21-nearest queries on a 1M-point scan, measured here.
+/// 32, which answer 21-nearest queries faster (re-tune with the
+/// `statistical_outliers` bench's k-d tree reference).
 pub(crate) type NeighbourTree = KdTree<f32, u32, Eytzinger, VecOfArenas<f32, u32, 3, 16>, 3, 16>;
 
 /// Answers the points at the `slots` of the fine grid (input indices

@@ -4,8 +4,8 @@ use nalgebra::Point3;
 
 use crate::check;
 use crate::cloud::PointCloud;
+use crate::cloud::compaction::{self, PointTest};
 use crate::error::Result;
-use crate::kernel::compaction::{self, PointTest};
 use crate::plane::Plane;
 
 impl PointCloud {
@@ -16,8 +16,8 @@ impl PointCloud {
     /// Distances are computed in f64 from the f32 positions.
     ///
     /// # Errors
-    /// [`Error::InvalidParameter`] naming `distance_threshold` unless it is
-    /// finite and `> 0`; [`Error::NonFinitePoint`] for the first NaN or
+    /// [`Error::InvalidParameter`](crate::Error::InvalidParameter) naming `distance_threshold` unless it is
+    /// finite and `> 0`; [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) for the first NaN or
     /// infinite position.
     ///
     /// ```
@@ -59,7 +59,7 @@ impl PointCloud {
     /// `n · p + d < 0`; in input order with all attributes.
     ///
     /// # Errors
-    /// [`Error::NonFinitePoint`] for the first NaN or infinite position.
+    /// [`Error::NonFinitePoint`](crate::Error::NonFinitePoint) for the first NaN or infinite position.
     ///
     /// ```
     /// use nalgebra::Point3;

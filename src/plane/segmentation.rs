@@ -8,8 +8,8 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::check;
 use crate::cloud::PointCloud;
+use crate::cloud::compaction;
 use crate::error::{Error, Result};
-use crate::kernel::compaction;
 use crate::kernel::parallel;
 use crate::plane::Plane;
 use crate::plane::filter::NearPlane;

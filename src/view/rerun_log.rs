@@ -2,6 +2,8 @@
 //! as the SDK's examples do: the input cloud with the plane as a green
 //! rectangle and its normal as a red arrow under `input/`, the output cloud
 //! under `output/`, and a blueprint showing the two side by side.
+//!
+//! The Rerun SDK needs Rust 1.95, newer than the rest of the crate (1.93).
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};

@@ -23,9 +23,9 @@ const DENSE_SHARD_BITS: u32 = 15;
 
 /// A dense grid takes 2^6 = 64 of the shards when its shards' tables allow
 /// (2^21 cells or fewer), up to all of them otherwise: each work unit then
-/// holds fewer, longer runs of each shard, to scatter and to sum. Measured
-/// at 1M points against spreading every grid over all 256 shards, in two
-/// alternating runs: 11.7 -> 9.6 and 12.8 -> 11.2 ms (medians of medians).
+/// holds fewer, longer runs of each shard, to scatter and to sum, which
+/// beats spreading every grid over all 256 shards (re-tune with the
+/// `voxel_downsample` bench).
 const DENSE_TARGET_SHARD_BITS: u32 = 6;
 
 /// The voxel grid: cubes of edge `voxel_size` from the `origin` corner.

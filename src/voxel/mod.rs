@@ -40,10 +40,8 @@ impl PointCloud {
     /// The grid starts at the cloud's minimum corner. Output order is
     /// deterministic: voxels in the order of their first point in the input.
     /// Sums are in f64, so centroids are exact to f32 rounding however many
-    /// points a voxel holds. Working memory peaks at about 21 bytes a point
-    /// beyond the cloud (a 20-byte record of each point, then the voxels'
-    /// sums; measured 21.5 at 1M points and 20.9 at 4M on the tabletop scene
-    /// with 5 mm voxels).
+    /// points a voxel holds. Working memory beyond the cloud is a 20-byte
+    /// record of each point, then the voxels' sums.
     ///
     /// # Errors
     /// `voxel_size` not finite or `<= 0`, or so small that a voxel index

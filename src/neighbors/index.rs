@@ -1,0 +1,789 @@
+//! [`NeighborIndex`]: exact k-nearest, radius and hybrid search over a
+//! cloud, on the uniform grid the outlier removal searches, with a k-d tree
+//! for the queries the cells around them cannot settle.
+
+use std::num::NonZeroUsize;
+use std::sync::OnceLock;
+
+use kiddo::{KdTree, SquaredEuclidean};
+use nalgebra::Point3;
+
+use crate::cloud::PointCloud;
+use crate::error::{Error, Result};
+use crate::kernel::{fill, parallel};
+use crate::neighbors::centred::Centred;
+use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::scale::typical_kth_distance;
+use crate::neighbors::search::{inside_distance, squared_limit};
+use crate::neighbors::tree::NeighbourTree;
+
+/// Cell size of the grid, in typical distances to the 16th neighbour: a
+/// query's 3 x 3 x 3 block then usually settles k up to a few dozen.
+const CELL_NEIGHBORS: usize = 16;
+
+/// Cell size in those distances (as the outlier removal's fine grid).
+const CELLS_PER_DISTANCE: f64 = 2.0;
+
+/// The widest block a k-nearest query tries before the k-d tree.
+const MAX_BLOCK_RADIUS: u64 = 3;
+
+/// Relative margin of the k-d tree's ball over its k-th distance.
+const TREE_MARGIN: f32 = 1e-5;
+
+/// Grid positions per parallel task of a batch query.
+const QUERIES_PER_TASK: usize = 4096;
+
+/// Whether a point of the cloud that is itself the query counts among its
+/// own neighbours. Only the query's own index is concerned: its exact
+/// duplicates are other points, and count at distance 0 either way.
+///
+/// ```
+/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+///
+/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]]);
+/// let index = NeighborIndex::new(&cloud)?;
+/// let with = index.k_nearest_of_each(1, QuerySelf::Included)?;
+/// let without = index.k_nearest_of_each(1, QuerySelf::Excluded)?;
+/// assert_eq!(with.of(2)[0].index, 2);
+/// assert_eq!(without.of(2)[0].index, 1);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QuerySelf {
+    /// The query point is its own nearest neighbour, at distance 0 (as
+    /// Open3D's and scipy's searches count it).
+    Included,
+    /// The query point is left out of its own neighbours (as PCL's
+    /// statistical outlier removal and the SDK's neighbour counts).
+    Excluded,
+}
+
+/// One neighbour of a query: its index in the cloud and its squared
+/// distance to the query.
+///
+/// Distances are measured in f32 between coordinates centred on the cloud's
+/// f64 centroid, as `(dx² + dy²) + dz²`; neighbours are ordered by that
+/// value, nearest first, and equal distances by index, so every answer is
+/// the same whatever the thread count or the path that found it.
+///
+/// ```
+/// let neighbor = vitreous::Neighbor { index: 3, squared_distance: 0.25 };
+/// assert_eq!(neighbor.squared_distance.sqrt(), 0.5);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbor {
+    /// The neighbour's index in the cloud.
+    pub index: u32,
+    /// Its squared distance to the query.
+    pub squared_distance: f32,
+}
+
+/// The neighbours of every point of a cloud, point by point in input order.
+///
+/// ```
+/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+///
+/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [0.5, 0.0, 0.0], [9.0, 0.0, 0.0]]);
+/// let lists = NeighborIndex::new(&cloud)?.within_radius_of_each(1.0, None, QuerySelf::Excluded)?;
+/// assert_eq!(lists.len(), 3);
+/// assert_eq!(lists.of(0).len(), 1);
+/// assert!(lists.of(2).is_empty());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct NeighborLists {
+    offsets: Vec<usize>,
+    neighbors: Vec<Neighbor>,
+}
+
+impl NeighborLists {
+    /// How many points have a list.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [1.0, 0.0, 0.0]]);
+    /// assert_eq!(NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?.len(), 2);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Whether there are no lists (the cloud was empty).
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3]]);
+    /// assert!(!NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Included)?.is_empty());
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The neighbours of point `index`, nearest first.
+    ///
+    /// # Panics
+    /// When `index >= self.len()`, as slice indexing does.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0]]);
+    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?;
+    /// assert_eq!(lists.of(1)[0].squared_distance, 4.0);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn of(&self, index: usize) -> &[Neighbor] {
+        &self.neighbors[self.offsets[index]..self.offsets[index + 1]]
+    }
+
+    /// Every neighbour of every point, list after list.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0]]);
+    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(2, QuerySelf::Excluded)?;
+    /// assert_eq!(lists.all().len(), 6);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn all(&self) -> &[Neighbor] {
+        &self.neighbors
+    }
+}
+
+/// An exact neighbour search over a cloud, built once and queried many
+/// times: the k nearest of a point or of every point of the cloud, every
+/// point within a radius, or at most k within a radius (Open3D's hybrid
+/// search, the SDK's `*_max_neighbors` parameters).
+///
+/// The index borrows the cloud's positions and keeps a centred copy sorted
+/// into a uniform grid (about 24 bytes a point). A query measures the points
+/// of the cells around its own and answers when nothing outside them can be
+/// nearer; a query the nearby cells cannot settle (an isolated point, a query
+/// far outside the cloud) is answered by a k-d tree built on first need.
+/// Batch queries run in parallel and give the same bytes for any thread
+/// count. See [`Neighbor`] for how distances are measured and ordered.
+///
+/// ```
+/// use vitreous::{NeighborIndex, PointCloud};
+///
+/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [5.0, 0.0, 0.0]]);
+/// let index = NeighborIndex::new(&cloud)?;
+/// let nearest = index.k_nearest([0.9, 0.0, 0.0], 2)?;
+/// assert_eq!(nearest.iter().map(|n| n.index).collect::<Vec<_>>(), vec![1, 0]);
+/// assert_eq!(index.within_radius([4.0, 0.0, 0.0], 1.0)?[0].index, 2);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub struct NeighborIndex<'a> {
+    positions: &'a [Point3<f32>],
+    centred: Centred,
+    grid: NeighborGrid,
+    tree: OnceLock<NeighbourTree>,
+}
+
+impl<'a> NeighborIndex<'a> {
+    /// Indexes the positions of `cloud`.
+    ///
+    /// # Errors
+    /// [`Error::EmptyCloud`] for an empty cloud; [`Error::NonFinitePoint`]
+    /// for the first NaN or infinite position; [`Error::InvalidParameter`]
+    /// naming `point_cloud` for more than `u32::MAX` points.
+    ///
+    /// ```
+    /// let scene = vitreous::synthetic::tabletop_cans(2_000, 1);
+    /// let index = vitreous::NeighborIndex::new(&scene)?;
+    /// assert_eq!(index.len(), 2_000);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn new(cloud: &'a PointCloud) -> Result<Self> {
+        let positions = cloud.positions();
+        if positions.is_empty() {
+            return Err(Error::EmptyCloud {
+                operation: "neighbor index",
+            });
+        }
+        if u32::try_from(positions.len()).is_err() {
+            return Err(Error::parameter(
+                "point_cloud",
+                format!(
+                    "has {} points; a neighbor index holds at most 2^32 - 1",
+                    positions.len()
+                ),
+            ));
+        }
+        let centred = Centred::of(positions)?;
+        let cell_size = if positions.len() > CELL_NEIGHBORS {
+            typical_kth_distance(&centred.points, CELL_NEIGHBORS) * CELLS_PER_DISTANCE
+        } else {
+            0.0
+        };
+        let grid = NeighborGrid::new(&centred.points, centred.low, centred.high, cell_size);
+        Ok(NeighborIndex {
+            positions,
+            centred,
+            grid,
+            tree: OnceLock::new(),
+        })
+    }
+
+    /// How many points the index holds.
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::from(vec![[1.0f32, 2.0, 3.0]]);
+    /// assert_eq!(vitreous::NeighborIndex::new(&cloud)?.len(), 1);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Always `false`: an index holds at least one point.
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::from(vec![[1.0f32, 2.0, 3.0]]);
+    /// assert!(!vitreous::NeighborIndex::new(&cloud)?.is_empty());
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// The `k` points of the cloud nearest to `point`, nearest first (ties
+    /// by index).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `k` when it is 0 or more than the
+    /// cloud's points, or naming `point` when it is not finite.
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::from(vec![[0.0f32; 3], [0.0, 0.0, 2.0], [0.0, 0.0, 2.0]]);
+    /// let nearest = vitreous::NeighborIndex::new(&cloud)?.k_nearest([0.0, 0.0, 3.0], 2)?;
+    /// assert_eq!((nearest[0].index, nearest[1].index), (1, 2));
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn k_nearest(&self, point: impl Into<Point3<f64>>, k: usize) -> Result<Vec<Neighbor>> {
+        self.check_k(k, self.len())?;
+        let query = self.query_point(point.into())?;
+        let mut scratch = Scratch::default();
+        let mut found = Vec::with_capacity(k);
+        let own_cell = self.grid.cell_of(query);
+        if !self.k_nearest_in_blocks(query, own_cell, None, k, 1, &mut scratch, &mut found) {
+            self.k_nearest_by_tree(query, None, k, &mut scratch, &mut found);
+        }
+        Ok(found)
+    }
+
+    /// The `k` nearest neighbours of every point of the cloud, in input
+    /// order, each list nearest first (ties by index); `query_self` says
+    /// whether a point counts as its own neighbour.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `k` when it is 0 or more than the
+    /// points available (one fewer with [`QuerySelf::Excluded`]).
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, QuerySelf};
+    ///
+    /// let scene = vitreous::synthetic::tabletop_cans(5_000, 1);
+    /// let lists = NeighborIndex::new(&scene)?.k_nearest_of_each(8, QuerySelf::Excluded)?;
+    /// assert!(lists.of(10).iter().all(|n| n.index != 10));
+    /// assert!(lists.of(10).windows(2).all(|w| w[0].squared_distance <= w[1].squared_distance));
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn k_nearest_of_each(&self, k: usize, query_self: QuerySelf) -> Result<NeighborLists> {
+        let available = match query_self {
+            QuerySelf::Included => self.len(),
+            QuerySelf::Excluded => self.len() - 1,
+        };
+        self.check_k(k, available)?;
+        Ok(self.each_in_grid_order(|task| {
+            let mut scratch = Scratch::default();
+            let mut lists = TaskLists::default();
+            let mut found = Vec::with_capacity(k);
+            for position in task {
+                let query = self.grid_point(position);
+                let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
+                found.clear();
+                let own_cell = self.grid.cell_of(query);
+                if !self.k_nearest_in_blocks(query, own_cell, skip, k, 1, &mut scratch, &mut found) {
+                    self.k_nearest_by_tree(query, skip, k, &mut scratch, &mut found);
+                }
+                lists.push(&found);
+            }
+            lists
+        }))
+    }
+
+    /// Every point of the cloud within `radius` of `point` (inclusive),
+    /// nearest first (ties by index).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `radius` unless it is finite and
+    /// `> 0`, or naming `point` when it is not finite.
+    ///
+    /// ```
+    /// let cloud = vitreous::PointCloud::from(vec![[0.0f32; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]]);
+    /// let near = vitreous::NeighborIndex::new(&cloud)?.within_radius([0.0, 0.0, 0.0], 1.0)?;
+    /// assert_eq!(near.len(), 2);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn within_radius(&self, point: impl Into<Point3<f64>>, radius: f64) -> Result<Vec<Neighbor>> {
+        crate::check::positive("radius", radius)?;
+        let query = self.query_point(point.into())?;
+        let mut scratch = Scratch::default();
+        let mut found = Vec::new();
+        if self.radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
+            self.within_radius_of(
+                Layer::fine(&self.grid),
+                query,
+                None,
+                radius,
+                None,
+                &mut scratch,
+                &mut found,
+            );
+        } else {
+            self.within_radius_by_tree(query, radius, &mut scratch, &mut found);
+        }
+        Ok(found)
+    }
+
+    /// Every point within `radius` (inclusive) of every point of the cloud,
+    /// in input order, each list nearest first (ties by index); with
+    /// `max_neighbors`, only the nearest that many of them (the hybrid
+    /// search). `query_self` says whether a point counts as its own
+    /// neighbour.
+    ///
+    /// # Errors
+    /// [`Error::InvalidParameter`] naming `radius` unless it is finite and
+    /// `> 0`, or `max_neighbors` when it is `Some(0)`.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, QuerySelf};
+    ///
+    /// let scene = vitreous::synthetic::tabletop_cans(5_000, 1);
+    /// let index = NeighborIndex::new(&scene)?;
+    /// let all = index.within_radius_of_each(10.0, None, QuerySelf::Included)?;
+    /// let hybrid = index.within_radius_of_each(10.0, Some(5), QuerySelf::Included)?;
+    /// assert_eq!(hybrid.of(7), &all.of(7)[..all.of(7).len().min(5)]);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    pub fn within_radius_of_each(
+        &self,
+        radius: f64,
+        max_neighbors: Option<usize>,
+        query_self: QuerySelf,
+    ) -> Result<NeighborLists> {
+        crate::check::positive("radius", radius)?;
+        if max_neighbors == Some(0) {
+            return Err(Error::parameter("max_neighbors", "must be > 0, got 0"));
+        }
+        // A radius of many cells is searched on a coarser grid of whole
+        // cells, whose blocks span a few cells again.
+        let span = self.radius_span(&self.grid, radius);
+        let coarse = (span > MAX_BLOCK_RADIUS).then(|| self.grid.coarsened(span.div_ceil(2)));
+        let layer = match &coarse {
+            Some(coarse) => Layer {
+                grid: coarse,
+                through: Some(self.grid.ids()),
+            },
+            None => Layer::fine(&self.grid),
+        };
+        Ok(self.each_in_grid_order(|task| {
+            let mut scratch = Scratch::default();
+            let mut lists = TaskLists::default();
+            let mut found = Vec::new();
+            for position in task {
+                let query = self.grid_point(position);
+                let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
+                found.clear();
+                self.within_radius_of(
+                    layer,
+                    query,
+                    skip,
+                    radius,
+                    max_neighbors,
+                    &mut scratch,
+                    &mut found,
+                );
+                lists.push(&found);
+            }
+            lists
+        }))
+    }
+
+    fn check_k(&self, k: usize, available: usize) -> Result<()> {
+        if k == 0 || k > available {
+            return Err(Error::parameter(
+                "k",
+                format!("must be > 0 and at most the {available} points available, got {k}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `point` in the index's centred frame.
+    fn query_point(&self, point: Point3<f64>) -> Result<[f32; 3]> {
+        let centred = self.centred.centre(point);
+        if centred.iter().all(|value| value.is_finite()) {
+            Ok(centred)
+        } else {
+            Err(Error::parameter(
+                "point",
+                format!(
+                    "must be finite (and within f32 range of the cloud), got {:?}",
+                    point.coords.as_slice()
+                ),
+            ))
+        }
+    }
+
+    /// The centred coordinates of the point at grid `position`.
+    fn grid_point(&self, position: usize) -> [f32; 3] {
+        self.grid.coordinates.each_ref().map(|axis| axis[position])
+    }
+
+    /// Runs `answer` over consecutive runs of grid positions in parallel (so
+    /// neighbouring queries share their cells in cache) and puts the lists
+    /// back in input order.
+    fn each_in_grid_order(
+        &self,
+        answer: impl Fn(std::ops::Range<usize>) -> TaskLists + Sync + Send,
+    ) -> NeighborLists {
+        let len = self.len();
+        let tasks = parallel::ranges(len, QUERIES_PER_TASK);
+        let found = parallel::map_parts(tasks, |_, task| answer(task));
+        // Where each input index's list sits: its task and its place in it.
+        let mut place = vec![(0u32, 0u32); len];
+        let mut position = 0;
+        for (task, lists) in found.iter().enumerate() {
+            for at in 0..lists.len() {
+                place[self.grid.ids()[position] as usize] = (task as u32, at as u32);
+                position += 1;
+            }
+        }
+        let units = parallel::ranges(len, parallel::CHUNK_LEN);
+        let unit_lens: Vec<usize> = parallel::map_parts(units.clone(), |_, unit| {
+            place[unit]
+                .iter()
+                .map(|&(task, at)| found[task as usize].list(at as usize).len())
+                .sum()
+        });
+        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
+            for &(task, at) in &place[units[unit].clone()] {
+                piece.extend_from_slice(found[task as usize].list(at as usize));
+            }
+        });
+        let mut offsets = Vec::with_capacity(len + 1);
+        offsets.push(0);
+        for &(task, at) in &place {
+            let last = offsets[offsets.len() - 1];
+            offsets.push(last + found[task as usize].list(at as usize).len());
+        }
+        NeighborLists { offsets, neighbors }
+    }
+
+    /// The `k` nearest of `query` (skipping the point `skip`) into `found`,
+    /// from blocks of `first_radius` cells up to [`MAX_BLOCK_RADIUS`] around
+    /// `cell`; `false` when none of them settles it.
+    #[allow(clippy::too_many_arguments)]
+    fn k_nearest_in_blocks(
+        &self,
+        query: [f32; 3],
+        cell: [u64; 3],
+        skip: Option<u32>,
+        k: usize,
+        first_radius: u64,
+        scratch: &mut Scratch,
+        found: &mut Vec<Neighbor>,
+    ) -> bool {
+        for radius in first_radius..=MAX_BLOCK_RADIUS {
+            scratch.gather_runs(&self.grid, cell, radius);
+            scratch.keys.clear();
+            for run in &scratch.runs {
+                push_keys(
+                    Layer::fine(&self.grid),
+                    query,
+                    run.clone(),
+                    skip,
+                    f32::INFINITY,
+                    &mut scratch.keys,
+                );
+            }
+            let keys = &mut scratch.keys;
+            let covers = self.grid.block_covers_grid(cell, radius);
+            if keys.len() < k {
+                if covers {
+                    break;
+                }
+                continue;
+            }
+            select_nearest(keys, k);
+            let inside = inside_distance(query, &self.grid.block_faces(cell, radius)).max(0.0);
+            let limit = squared_limit(inside);
+            let farthest = f32::from_bits((keys[k - 1] >> 32) as u32);
+            if covers || farthest <= limit {
+                found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
+                return true;
+            }
+        }
+        false
+    }
+
+    /// The `k` nearest of `query` (skipping the point `skip`) from the k-d
+    /// tree: its k-th distance, then every point within it, so that ties are
+    /// broken by index as on the grid.
+    fn k_nearest_by_tree(
+        &self,
+        query: [f32; 3],
+        skip: Option<u32>,
+        k: usize,
+        scratch: &mut Scratch,
+        found: &mut Vec<Neighbor>,
+    ) {
+        let tree = self.tree();
+        let wanted = NonZeroUsize::new(k + usize::from(skip.is_some())).expect("k > 0");
+        let nearest = tree
+            .query(&query)
+            .nearest_n::<SquaredEuclidean<f32>>(wanted)
+            .execute();
+        let reach = nearest.last().map_or(0.0, |neighbor| neighbor.distance);
+        // A margin far above any difference in rounding between the tree's
+        // distances and these, so every point of the k nearest is in the ball.
+        let ball = (reach * (1.0 + TREE_MARGIN)).max(f32::MIN_POSITIVE);
+        let within = tree
+            .query(&query)
+            .within::<SquaredEuclidean<f32>>(ball)
+            .unsorted()
+            .execute();
+        self.keys_of_tree_answer(
+            query,
+            skip,
+            within.iter().map(|n| n.item as usize),
+            &mut scratch.keys,
+        );
+        let k = k.min(scratch.keys.len());
+        select_nearest(&mut scratch.keys, k);
+        found.extend(scratch.keys[..k].iter().map(|&key| neighbor_of(key)));
+    }
+
+    /// The tree over the grid's points (items are grid positions), built
+    /// on first need.
+    fn tree(&self) -> &NeighbourTree {
+        self.tree.get_or_init(|| {
+            let points: Vec<[f32; 3]> = (0..self.len())
+                .map(|position| self.grid_point(position))
+                .collect();
+            KdTree::new_from_slice(&points).expect("the index holds fewer than 2^32 finite points")
+        })
+    }
+
+    /// The sort keys of the points at the tree's answer's grid
+    /// `positions`, measured again as on the grid, skipping `skip`, into
+    /// `keys`.
+    fn keys_of_tree_answer(
+        &self,
+        query: [f32; 3],
+        skip: Option<u32>,
+        positions: impl IntoIterator<Item = usize>,
+        keys: &mut Vec<u64>,
+    ) {
+        keys.clear();
+        for position in positions {
+            push_keys(
+                Layer::fine(&self.grid),
+                query,
+                position..position + 1,
+                skip,
+                f32::INFINITY,
+                keys,
+            );
+        }
+    }
+
+    /// How many cells of `grid` around a query's own the block holding a
+    /// ball of `radius` must reach: one more than the radius spans, with a
+    /// margin far above the rounding of the cell assignment.
+    fn radius_span(&self, grid: &NeighborGrid, radius: f64) -> u64 {
+        (radius / grid.cell_size * (1.0 + 1e-5)).min(f64::from(u32::MAX)) as u64 + 1
+    }
+
+    /// Every point within `radius` of `query` (skipping `skip`), at most
+    /// `max` of them, nearest first, into `found`: from the block of cells of
+    /// `layer` that holds the whole ball.
+    #[allow(clippy::too_many_arguments)]
+    fn within_radius_of(
+        &self,
+        layer: Layer<'_>,
+        query: [f32; 3],
+        skip: Option<u32>,
+        radius: f64,
+        max: Option<usize>,
+        scratch: &mut Scratch,
+        found: &mut Vec<Neighbor>,
+    ) {
+        let cell = layer.grid.cell_of(query);
+        let block = self.radius_span(layer.grid, radius);
+        scratch.gather_runs(layer.grid, cell, block);
+        scratch.keys.clear();
+        let threshold = ((radius * radius) as f32).next_up();
+        for run in &scratch.runs {
+            push_keys(layer, query, run.clone(), skip, threshold, &mut scratch.keys);
+        }
+        finish_radius(&mut scratch.keys, radius, max, found);
+    }
+
+    /// [`NeighborIndex::within_radius_of`] from the k-d tree, for a radius
+    /// of many cells.
+    fn within_radius_by_tree(
+        &self,
+        query: [f32; 3],
+        radius: f64,
+        scratch: &mut Scratch,
+        found: &mut Vec<Neighbor>,
+    ) {
+        let ball = ((radius * radius) as f32 * (1.0 + TREE_MARGIN)).max(f32::MIN_POSITIVE);
+        let answer = self
+            .tree()
+            .query(&query)
+            .within::<SquaredEuclidean<f32>>(ball)
+            .unsorted()
+            .execute();
+        self.keys_of_tree_answer(
+            query,
+            None,
+            answer.iter().map(|n| n.item as usize),
+            &mut scratch.keys,
+        );
+        finish_radius(&mut scratch.keys, radius, None, found);
+    }
+}
+
+/// A grid to search and how its points' ids lead to cloud indices: the
+/// index's own grid (ids are indices), or a coarsening of it (ids are
+/// positions in the index's grid, `through` its ids).
+#[derive(Clone, Copy)]
+struct Layer<'g> {
+    grid: &'g NeighborGrid,
+    through: Option<&'g [u32]>,
+}
+
+impl<'g> Layer<'g> {
+    fn fine(grid: &'g NeighborGrid) -> Self {
+        Layer { grid, through: None }
+    }
+}
+
+/// The sort keys (squared distance above index) of the points at positions
+/// `run` of `layer` whose squared distance from `query` is `<= threshold`,
+/// skipping the point `skip`.
+#[inline(always)]
+fn push_keys(
+    layer: Layer<'_>,
+    query: [f32; 3],
+    run: std::ops::Range<usize>,
+    skip: Option<u32>,
+    threshold: f32,
+    keys: &mut Vec<u64>,
+) {
+    let [xs, ys, zs] = layer.grid.columns();
+    let ids = &layer.grid.ids()[run.clone()];
+    for (offset, &id) in ids.iter().enumerate() {
+        let at = run.start + offset;
+        let [dx, dy, dz] = [xs[at] - query[0], ys[at] - query[1], zs[at] - query[2]];
+        let squared = (dx * dx + dy * dy) + dz * dz;
+        let index = layer.through.map_or(id, |through| through[id as usize]);
+        if squared <= threshold && Some(index) != skip {
+            keys.push(u64::from(squared.to_bits()) << 32 | u64::from(index));
+        }
+    }
+}
+
+/// The `keys` within `radius`, at most `max` of them, nearest first, into
+/// `found`.
+fn finish_radius(keys: &mut Vec<u64>, radius: f64, max: Option<usize>, found: &mut Vec<Neighbor>) {
+    let limit = radius * radius;
+    keys.retain(|&key| f64::from(f32::from_bits((key >> 32) as u32)) <= limit);
+    let kept = max.map_or(keys.len(), |max| max.min(keys.len()));
+    select_nearest(keys, kept);
+    found.extend(keys[..kept].iter().map(|&key| neighbor_of(key)));
+}
+
+/// The first `count` of `keys` made the smallest, in ascending order.
+fn select_nearest(keys: &mut [u64], count: usize) {
+    if count == 0 {
+        return;
+    }
+    if count < keys.len() {
+        keys.select_nth_unstable(count - 1);
+    }
+    keys[..count].sort_unstable();
+}
+
+/// The neighbour a sort key stands for.
+fn neighbor_of(key: u64) -> Neighbor {
+    Neighbor {
+        index: key as u32,
+        squared_distance: f32::from_bits((key >> 32) as u32),
+    }
+}
+
+/// Reusable buffers of one task, and the runs of the last block gathered:
+/// queries in grid order come cell by cell, so most reuse their cell's.
+#[derive(Default)]
+struct Scratch {
+    keys: Vec<u64>,
+    cursors: Vec<Option<usize>>,
+    runs: Vec<std::ops::Range<usize>>,
+    runs_of: Option<([u64; 3], u64)>,
+}
+
+impl Scratch {
+    /// The runs of grid positions of the block within `radius` cells of
+    /// `cell`, into `self.runs` (kept when they are that block's already).
+    fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {
+        if self.runs_of == Some((cell, radius)) {
+            return;
+        }
+        let side = (2 * radius + 1) as usize;
+        self.cursors.clear();
+        self.cursors.resize(side * side, None);
+        self.runs.clear();
+        let runs = &mut self.runs;
+        grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
+            if !run.is_empty() {
+                runs.push(run);
+            }
+        });
+        self.runs_of = Some((cell, radius));
+    }
+}
+
+/// The lists one task found, in its grid order.
+#[derive(Default)]
+struct TaskLists {
+    ends: Vec<usize>,
+    neighbors: Vec<Neighbor>,
+}
+
+impl TaskLists {
+    fn push(&mut self, list: &[Neighbor]) {
+        self.neighbors.extend_from_slice(list);
+        self.ends.push(self.neighbors.len());
+    }
+
+    fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    fn list(&self, at: usize) -> &[Neighbor] {
+        let start = if at == 0 { 0 } else { self.ends[at - 1] };
+        &self.neighbors[start..self.ends[at]]
+    }
+}
