@@ -15,6 +15,11 @@ use crate::cloud::PointCloud;
 /// The table plane of the SDK's `can_vertical_3_downsampled.ply` example,
 /// `[a, b, c, d]` with unit `(a, b, c)`; the sensor (the origin) is on its
 /// positive side.
+///
+/// ```
+/// let [a, b, c, d] = vitreous::synthetic::TABLE_PLANE;
+/// assert!((a * a + b * b + c * c - 1.0).abs() < 1e-12 && d > 0.0);
+/// ```
 pub const TABLE_PLANE: [f64; 4] = [
     0.028344755192329624,
     -0.5747207168510667,

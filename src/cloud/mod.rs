@@ -17,6 +17,12 @@ use crate::error::{Error, Result};
 use crate::kernel::parallel;
 
 /// The parts of a [`PointCloud`]: positions, normals and colours.
+///
+/// ```
+/// let (positions, normals, colors): vitreous::CloudParts = vitreous::synthetic::engine_parts(100, 1).into_parts();
+/// assert_eq!(positions.len(), 100);
+/// assert!(normals.is_some() && colors.is_some());
+/// ```
 pub type CloudParts = (Vec<Point3<f32>>, Option<Vec<Vector3<f32>>>, Option<Vec<[u8; 3]>>);
 
 /// A cloud of float32 positions with optional normals and RGB colours.

@@ -176,12 +176,20 @@ impl NeighborGrid {
             for y in coordinates[1].saturating_sub(radius)..=(coordinates[1] + radius).min(ny - 1) {
                 let row = ((z + radius - coordinates[2]) * side + (y + radius - coordinates[1])) as usize;
                 let row_start = (z * ny + y) * nx;
-                let at = advance(&self.cell_keys, cursors[row], row_start + low_x);
-                cursors[row] = Some(at);
-                let end = advance(&self.cell_keys, Some(at), row_start + high_x + 1);
-                run(self.cell_starts[at] as usize..self.cell_starts[end] as usize);
+                run(self.row_run(&mut cursors[row], row_start + low_x, row_start + high_x + 1));
             }
         }
+    }
+
+    /// The positions of the points in the cells with keys `start..end` (one
+    /// row of a block), found from the row's `cursor`, which moves to the
+    /// first of those cells.
+    #[inline(always)]
+    pub(crate) fn row_run(&self, cursor: &mut Option<usize>, start: u64, end: u64) -> std::ops::Range<usize> {
+        let at = advance(&self.cell_keys, *cursor, start);
+        *cursor = Some(at);
+        let past = advance(&self.cell_keys, Some(at), end);
+        self.cell_starts[at] as usize..self.cell_starts[past] as usize
     }
 
     /// The planes bounding the block within `radius` cells of the cell at

@@ -176,8 +176,19 @@ fn gather_block(
     cursors: &mut [Option<usize>],
     scratch: &mut Scratch,
 ) {
+    let [nx, ny, nz] = grid.dims;
     scratch.candidates.clear();
-    grid.for_each_block_run(coordinates, radius, cursors, |run| scratch.candidates.add(run));
+    let low_x = coordinates[0].saturating_sub(radius);
+    let high_x = (coordinates[0] + radius).min(nx - 1);
+    let side = 2 * radius + 1;
+    for z in coordinates[2].saturating_sub(radius)..=(coordinates[2] + radius).min(nz - 1) {
+        for y in coordinates[1].saturating_sub(radius)..=(coordinates[1] + radius).min(ny - 1) {
+            let row = ((z + radius - coordinates[2]) * side + (y + radius - coordinates[1])) as usize;
+            let row_start = (z * ny + y) * nx;
+            let run = grid.row_run(&mut cursors[row], row_start + low_x, row_start + high_x + 1);
+            scratch.candidates.add(run);
+        }
+    }
     scratch.candidates.seal();
 }
 

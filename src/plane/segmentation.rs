@@ -170,6 +170,14 @@ impl PlaneSegmentation {
 }
 
 /// The result of [`PointCloud::segment_plane`].
+///
+/// ```
+/// let scene = vitreous::synthetic::tabletop_cans(10_000, 1);
+/// let fit = scene.segment_plane(&vitreous::PlaneSegmentation::new(4.0))?;
+/// assert!(fit.inliers.windows(2).all(|w| w[0] < w[1]) && fit.iterations <= 1000);
+/// assert!(fit.plane.offset() >= 0.0);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlaneFit {
     /// The plane, refit by least squares on its inliers, facing the origin

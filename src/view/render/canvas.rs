@@ -5,6 +5,13 @@ use std::io::Write;
 use noto_sans_mono_bitmap::{FontWeight, RasterHeight, get_raster, get_raster_width};
 
 /// An RGB8 picture, row-major, top row first.
+///
+/// ```
+/// let cloud = vitreous::synthetic::engine_parts(500, 1);
+/// let view = vitreous::render::View::new("parts", &cloud);
+/// let picture = vitreous::render::render_before_after(&view, &view, 320, 160);
+/// assert_eq!((picture.width(), picture.height()), (320, 160));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Picture {
     width: usize,

@@ -38,6 +38,16 @@ use crate::view::footprint::Footprint;
 const TITLE_BAND: usize = 56;
 
 /// One half of a picture: a titled cloud, optionally with a plane.
+///
+/// ```
+/// use vitreous::{Plane, render::View, synthetic};
+///
+/// let cloud = synthetic::engine_parts(500, 1);
+/// let view = View::new("parts", &cloud).with_plane(Plane::from_coefficients([0.0, 0.0, 1.0, 0.0])?);
+/// let picture = vitreous::render::render_before_after(&view, &view, 320, 160);
+/// assert_eq!(picture.width(), 320);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
 #[derive(Debug, Clone, Copy)]
 pub struct View<'a> {
     title: &'a str,
