@@ -120,7 +120,8 @@ pub use view::rerun_log;
 
 pub use cloud::{CloudParts, Partition, PointCloud};
 pub use error::{Error, Result};
-pub use neighbors::index::{Neighbor, NeighborIndex, NeighborLists, QuerySelf};
+pub use neighbors::index::NeighborIndex;
+pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
 pub use outliers::OutlierRemoval;
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};

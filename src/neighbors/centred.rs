@@ -2,8 +2,6 @@
 //! measure f32 distances between centred points, so a cloud far from the
 //! origin (coordinates around 1e5) loses no precision to its offset.
 
-use std::convert::Infallible;
-
 use nalgebra::{Point3, Vector3};
 
 use crate::cloud::mean_of;
@@ -31,7 +29,7 @@ impl Centred {
     /// non-finite position.
     pub(crate) fn of(positions: &[Point3<f32>]) -> Result<Self> {
         let (low, high) = bounding_box(positions)?;
-        let Ok(centroid) = mean_of(positions, |_, p| Ok::<_, Infallible>(p.coords.cast::<f64>()));
+        let centroid = mean_of(positions, |p| p.coords.cast::<f64>());
         let points = parallel::map_collect(positions, |p| {
             (p.coords.cast::<f64>() - centroid).cast::<f32>().into()
         });

@@ -1,6 +1,8 @@
 //! [`NeighborIndex`]: exact k-nearest, radius and hybrid search over a
 //! cloud, on the uniform grid the outlier removal searches, with a k-d tree
-//! for the queries the cells around them cannot settle.
+//! for the queries the cells around them cannot settle. What the queries
+//! return is in [`crate::neighbors::lists`], how candidates are ranked in
+//! [`crate::neighbors::ranking`].
 
 use std::num::NonZeroUsize;
 use std::sync::OnceLock;
@@ -10,9 +12,11 @@ use nalgebra::Point3;
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::kernel::{fill, parallel};
+use crate::kernel::parallel;
 use crate::neighbors::centred::Centred;
 use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::lists::{Neighbor, NeighborLists, QuerySelf, TaskLists};
+use crate::neighbors::ranking::{Layer, Scratch, finish_radius, neighbor_of, push_keys, select_nearest};
 use crate::neighbors::scale::typical_kth_distance;
 use crate::neighbors::search::{inside_distance, squared_limit};
 use crate::neighbors::tree::NeighbourTree;
@@ -32,128 +36,6 @@ const TREE_MARGIN: f32 = 1e-5;
 
 /// Grid positions per parallel task of a batch query.
 const QUERIES_PER_TASK: usize = 4096;
-
-/// Whether a point of the cloud that is itself the query counts among its
-/// own neighbours. Only the query's own index is concerned: its exact
-/// duplicates are other points, and count at distance 0 either way.
-///
-/// ```
-/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-///
-/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]]);
-/// let index = NeighborIndex::new(&cloud)?;
-/// let with = index.k_nearest_of_each(1, QuerySelf::Included)?;
-/// let without = index.k_nearest_of_each(1, QuerySelf::Excluded)?;
-/// assert_eq!(with.of(2)[0].index, 2);
-/// assert_eq!(without.of(2)[0].index, 1);
-/// # Ok::<(), vitreous::Error>(())
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum QuerySelf {
-    /// The query point is its own nearest neighbour, at distance 0 (as
-    /// Open3D's and scipy's searches count it).
-    Included,
-    /// The query point is left out of its own neighbours (as PCL's
-    /// statistical outlier removal and the SDK's neighbour counts).
-    Excluded,
-}
-
-/// One neighbour of a query: its index in the cloud and its squared
-/// distance to the query.
-///
-/// Distances are measured in f32 between coordinates centred on the cloud's
-/// f64 centroid, as `(dx² + dy²) + dz²`; neighbours are ordered by that
-/// value, nearest first, and equal distances by index, so every answer is
-/// the same whatever the thread count or the path that found it.
-///
-/// ```
-/// let neighbor = vitreous::Neighbor { index: 3, squared_distance: 0.25 };
-/// assert_eq!(neighbor.squared_distance.sqrt(), 0.5);
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Neighbor {
-    /// The neighbour's index in the cloud.
-    pub index: u32,
-    /// Its squared distance to the query.
-    pub squared_distance: f32,
-}
-
-/// The neighbours of every point of a cloud, point by point in input order.
-///
-/// ```
-/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-///
-/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [0.5, 0.0, 0.0], [9.0, 0.0, 0.0]]);
-/// let lists = NeighborIndex::new(&cloud)?.within_radius_of_each(1.0, None, QuerySelf::Excluded)?;
-/// assert_eq!(lists.len(), 3);
-/// assert_eq!(lists.of(0).len(), 1);
-/// assert!(lists.of(2).is_empty());
-/// # Ok::<(), vitreous::Error>(())
-/// ```
-#[derive(Debug, Clone, PartialEq)]
-pub struct NeighborLists {
-    offsets: Vec<usize>,
-    neighbors: Vec<Neighbor>,
-}
-
-impl NeighborLists {
-    /// How many points have a list.
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [1.0, 0.0, 0.0]]);
-    /// assert_eq!(NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?.len(), 2);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn len(&self) -> usize {
-        self.offsets.len() - 1
-    }
-
-    /// Whether there are no lists (the cloud was empty).
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-    /// let cloud = PointCloud::from(vec![[0.0f32; 3]]);
-    /// assert!(!NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Included)?.is_empty());
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
-    /// The neighbours of point `index`, nearest first.
-    ///
-    /// # Panics
-    /// When `index >= self.len()`, as slice indexing does.
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0]]);
-    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?;
-    /// assert_eq!(lists.of(1)[0].squared_distance, 4.0);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn of(&self, index: usize) -> &[Neighbor] {
-        &self.neighbors[self.offsets[index]..self.offsets[index + 1]]
-    }
-
-    /// Every neighbour of every point, list after list.
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
-    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0]]);
-    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(2, QuerySelf::Excluded)?;
-    /// assert_eq!(lists.all().len(), 6);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    #[must_use]
-    pub fn all(&self) -> &[Neighbor] {
-        &self.neighbors
-    }
-}
 
 /// An exact neighbour search over a cloud, built once and queried many
 /// times: the k nearest of a point or of every point of the cloud, every
@@ -456,37 +338,9 @@ impl<'a> NeighborIndex<'a> {
         &self,
         answer: impl Fn(std::ops::Range<usize>) -> TaskLists + Sync + Send,
     ) -> NeighborLists {
-        let len = self.len();
-        let tasks = parallel::ranges(len, QUERIES_PER_TASK);
+        let tasks = parallel::ranges(self.len(), QUERIES_PER_TASK);
         let found = parallel::map_parts(tasks, |_, task| answer(task));
-        // Where each input index's list sits: its task and its place in it.
-        let mut place = vec![(0u32, 0u32); len];
-        let mut position = 0;
-        for (task, lists) in found.iter().enumerate() {
-            for at in 0..lists.len() {
-                place[self.grid.ids()[position] as usize] = (task as u32, at as u32);
-                position += 1;
-            }
-        }
-        let units = parallel::ranges(len, parallel::CHUNK_LEN);
-        let unit_lens: Vec<usize> = parallel::map_parts(units.clone(), |_, unit| {
-            place[unit]
-                .iter()
-                .map(|&(task, at)| found[task as usize].list(at as usize).len())
-                .sum()
-        });
-        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
-            for &(task, at) in &place[units[unit].clone()] {
-                piece.extend_from_slice(found[task as usize].list(at as usize));
-            }
-        });
-        let mut offsets = Vec::with_capacity(len + 1);
-        offsets.push(0);
-        for &(task, at) in &place {
-            let last = offsets[offsets.len() - 1];
-            offsets.push(last + found[task as usize].list(at as usize).len());
-        }
-        NeighborLists { offsets, neighbors }
+        NeighborLists::in_input_order(self.grid.ids(), &found)
     }
 
     /// The `k` nearest of `query` (skipping the point `skip`) into `found`,
@@ -554,20 +408,7 @@ impl<'a> NeighborIndex<'a> {
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         let reach = nearest.last().map_or(0.0, |neighbor| neighbor.distance);
-        // A margin far above any difference in rounding between the tree's
-        // distances and these, so every point of the k nearest is in the ball.
-        let ball = (reach * (1.0 + TREE_MARGIN)).max(f32::MIN_POSITIVE);
-        let within = tree
-            .query(&query)
-            .within::<SquaredEuclidean<f32>>(ball)
-            .unsorted()
-            .execute();
-        self.keys_of_tree_answer(
-            query,
-            skip,
-            within.iter().map(|n| n.item as usize),
-            &mut scratch.keys,
-        );
+        self.keys_in_tree_ball(query, skip, reach, &mut scratch.keys);
         let k = k.min(scratch.keys.len());
         select_nearest(&mut scratch.keys, k);
         found.extend(scratch.keys[..k].iter().map(|&key| neighbor_of(key)));
@@ -584,18 +425,22 @@ impl<'a> NeighborIndex<'a> {
         })
     }
 
-    /// The sort keys of the points at the tree's answer's grid
-    /// `positions`, measured again as on the grid, skipping `skip`, into
-    /// `keys`.
-    fn keys_of_tree_answer(
-        &self,
-        query: [f32; 3],
-        skip: Option<u32>,
-        positions: impl IntoIterator<Item = usize>,
-        keys: &mut Vec<u64>,
-    ) {
+    /// The sort keys of the points the tree finds within the squared
+    /// distance `squared` of `query`, measured again as on the grid,
+    /// skipping `skip`, into `keys`. The tree's ball is a little wider (far
+    /// above any difference in rounding between its distances and these), so
+    /// none is missed; the caller ranks and cuts them.
+    fn keys_in_tree_ball(&self, query: [f32; 3], skip: Option<u32>, squared: f32, keys: &mut Vec<u64>) {
+        let ball = (squared * (1.0 + TREE_MARGIN)).max(f32::MIN_POSITIVE);
+        let answer = self
+            .tree()
+            .query(&query)
+            .within::<SquaredEuclidean<f32>>(ball)
+            .unsorted()
+            .execute();
         keys.clear();
-        for position in positions {
+        for neighbor in answer {
+            let position = neighbor.item as usize;
             push_keys(
                 Layer::fine(&self.grid),
                 query,
@@ -648,142 +493,12 @@ impl<'a> NeighborIndex<'a> {
         scratch: &mut Scratch,
         found: &mut Vec<Neighbor>,
     ) {
-        let ball = ((radius * radius) as f32 * (1.0 + TREE_MARGIN)).max(f32::MIN_POSITIVE);
-        let answer = self
-            .tree()
-            .query(&query)
-            .within::<SquaredEuclidean<f32>>(ball)
-            .unsorted()
-            .execute();
-        self.keys_of_tree_answer(
+        self.keys_in_tree_ball(
             query,
             None,
-            answer.iter().map(|n| n.item as usize),
+            ((radius * radius) as f32).next_up(),
             &mut scratch.keys,
         );
         finish_radius(&mut scratch.keys, radius, None, found);
-    }
-}
-
-/// A grid to search and how its points' ids lead to cloud indices: the
-/// index's own grid (ids are indices), or a coarsening of it (ids are
-/// positions in the index's grid, `through` its ids).
-#[derive(Clone, Copy)]
-struct Layer<'g> {
-    grid: &'g NeighborGrid,
-    through: Option<&'g [u32]>,
-}
-
-impl<'g> Layer<'g> {
-    fn fine(grid: &'g NeighborGrid) -> Self {
-        Layer { grid, through: None }
-    }
-}
-
-/// The sort keys (squared distance above index) of the points at positions
-/// `run` of `layer` whose squared distance from `query` is `<= threshold`,
-/// skipping the point `skip`.
-#[inline(always)]
-fn push_keys(
-    layer: Layer<'_>,
-    query: [f32; 3],
-    run: std::ops::Range<usize>,
-    skip: Option<u32>,
-    threshold: f32,
-    keys: &mut Vec<u64>,
-) {
-    let [xs, ys, zs] = layer.grid.columns();
-    let ids = &layer.grid.ids()[run.clone()];
-    for (offset, &id) in ids.iter().enumerate() {
-        let at = run.start + offset;
-        let [dx, dy, dz] = [xs[at] - query[0], ys[at] - query[1], zs[at] - query[2]];
-        let squared = (dx * dx + dy * dy) + dz * dz;
-        let index = layer.through.map_or(id, |through| through[id as usize]);
-        if squared <= threshold && Some(index) != skip {
-            keys.push(u64::from(squared.to_bits()) << 32 | u64::from(index));
-        }
-    }
-}
-
-/// The `keys` within `radius`, at most `max` of them, nearest first, into
-/// `found`.
-fn finish_radius(keys: &mut Vec<u64>, radius: f64, max: Option<usize>, found: &mut Vec<Neighbor>) {
-    let limit = radius * radius;
-    keys.retain(|&key| f64::from(f32::from_bits((key >> 32) as u32)) <= limit);
-    let kept = max.map_or(keys.len(), |max| max.min(keys.len()));
-    select_nearest(keys, kept);
-    found.extend(keys[..kept].iter().map(|&key| neighbor_of(key)));
-}
-
-/// The first `count` of `keys` made the smallest, in ascending order.
-fn select_nearest(keys: &mut [u64], count: usize) {
-    if count == 0 {
-        return;
-    }
-    if count < keys.len() {
-        keys.select_nth_unstable(count - 1);
-    }
-    keys[..count].sort_unstable();
-}
-
-/// The neighbour a sort key stands for.
-fn neighbor_of(key: u64) -> Neighbor {
-    Neighbor {
-        index: key as u32,
-        squared_distance: f32::from_bits((key >> 32) as u32),
-    }
-}
-
-/// Reusable buffers of one task, and the runs of the last block gathered:
-/// queries in grid order come cell by cell, so most reuse their cell's.
-#[derive(Default)]
-struct Scratch {
-    keys: Vec<u64>,
-    cursors: Vec<Option<usize>>,
-    runs: Vec<std::ops::Range<usize>>,
-    runs_of: Option<([u64; 3], u64)>,
-}
-
-impl Scratch {
-    /// The runs of grid positions of the block within `radius` cells of
-    /// `cell`, into `self.runs` (kept when they are that block's already).
-    fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {
-        if self.runs_of == Some((cell, radius)) {
-            return;
-        }
-        let side = (2 * radius + 1) as usize;
-        self.cursors.clear();
-        self.cursors.resize(side * side, None);
-        self.runs.clear();
-        let runs = &mut self.runs;
-        grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
-            if !run.is_empty() {
-                runs.push(run);
-            }
-        });
-        self.runs_of = Some((cell, radius));
-    }
-}
-
-/// The lists one task found, in its grid order.
-#[derive(Default)]
-struct TaskLists {
-    ends: Vec<usize>,
-    neighbors: Vec<Neighbor>,
-}
-
-impl TaskLists {
-    fn push(&mut self, list: &[Neighbor]) {
-        self.neighbors.extend_from_slice(list);
-        self.ends.push(self.neighbors.len());
-    }
-
-    fn len(&self) -> usize {
-        self.ends.len()
-    }
-
-    fn list(&self, at: usize) -> &[Neighbor] {
-        let start = if at == 0 { 0 } else { self.ends[at - 1] };
-        &self.neighbors[start..self.ends[at]]
     }
 }

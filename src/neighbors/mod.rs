@@ -6,8 +6,9 @@
 //!
 //! The layers, each using only those below it:
 //! - [`index`]: the public index. Gathers the runs of a block of cells per
-//!   query cell, ranks candidates by (squared distance, index) packed in a
-//!   `u64`, widens the block or asks the tree when the block cannot settle.
+//!   query cell, ranks candidates ([`ranking`]) by (squared distance, index)
+//!   packed in a `u64`, widens the block or asks the tree when the block
+//!   cannot settle; [`lists`] holds what it returns.
 //! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
 //!   cannot settle to a coarse grid and then to the tree.
 //! - [`search`]: one pass of queries over a grid: each query measured against
@@ -29,9 +30,11 @@ pub(crate) mod candidates;
 pub(crate) mod centred;
 pub(crate) mod grid;
 pub(crate) mod index;
+pub(crate) mod lists;
 pub(crate) mod means;
 pub(crate) mod nearest;
 pub(crate) mod radix_sort;
+pub(crate) mod ranking;
 pub(crate) mod scale;
 pub(crate) mod search;
 pub(crate) mod slots;

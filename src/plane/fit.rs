@@ -3,8 +3,6 @@
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
-use std::convert::Infallible;
-
 use crate::cloud::mean_of;
 use crate::kernel::parallel;
 use crate::plane::Plane;
@@ -20,9 +18,7 @@ pub(crate) fn fit_plane(positions: &[Point3<f32>], points: &[usize]) -> Option<P
     if points.len() < 3 {
         return None;
     }
-    let Ok(centroid) = mean_of(points, |_, &i| {
-        Ok::<_, Infallible>(positions[i].coords.cast::<f64>())
-    });
+    let centroid = mean_of(points, |&i| positions[i].coords.cast::<f64>());
     let moments = parallel::map_chunks(points, |_, chunk| {
         chunk
             .iter()

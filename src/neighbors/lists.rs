@@ -1,0 +1,191 @@
+//! What neighbour queries return: [`Neighbor`]s, the [`NeighborLists`] of
+//! every point of a cloud, and whether a query point counts as its own
+//! neighbour ([`QuerySelf`]).
+
+use crate::kernel::{fill, parallel};
+
+/// Whether a point of the cloud that is itself the query counts among its
+/// own neighbours. Only the query's own index is concerned: its exact
+/// duplicates are other points, and count at distance 0 either way.
+///
+/// ```
+/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+///
+/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [3.0, 0.0, 0.0]]);
+/// let index = NeighborIndex::new(&cloud)?;
+/// let with = index.k_nearest_of_each(1, QuerySelf::Included)?;
+/// let without = index.k_nearest_of_each(1, QuerySelf::Excluded)?;
+/// assert_eq!(with.of(2)[0].index, 2);
+/// assert_eq!(without.of(2)[0].index, 1);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QuerySelf {
+    /// The query point is its own nearest neighbour, at distance 0 (as
+    /// Open3D's and scipy's searches count it).
+    Included,
+    /// The query point is left out of its own neighbours (as PCL's
+    /// statistical outlier removal and the SDK's neighbour counts).
+    Excluded,
+}
+
+/// One neighbour of a query: its index in the cloud and its squared
+/// distance to the query.
+///
+/// Distances are measured in f32 between coordinates centred on the cloud's
+/// f64 centroid, as `(dx² + dy²) + dz²`; neighbours are ordered by that
+/// value, nearest first, and equal distances by index, so every answer is
+/// the same whatever the thread count or the path that found it.
+///
+/// ```
+/// let neighbor = vitreous::Neighbor { index: 3, squared_distance: 0.25 };
+/// assert_eq!(neighbor.squared_distance.sqrt(), 0.5);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Neighbor {
+    /// The neighbour's index in the cloud.
+    pub index: u32,
+    /// Its squared distance to the query.
+    pub squared_distance: f32,
+}
+
+/// The neighbours of every point of a cloud, point by point in input order.
+///
+/// ```
+/// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+///
+/// let cloud = PointCloud::from(vec![[0.0f32, 0.0, 0.0], [0.5, 0.0, 0.0], [9.0, 0.0, 0.0]]);
+/// let lists = NeighborIndex::new(&cloud)?.within_radius_of_each(1.0, None, QuerySelf::Excluded)?;
+/// assert_eq!(lists.len(), 3);
+/// assert_eq!(lists.of(0).len(), 1);
+/// assert!(lists.of(2).is_empty());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct NeighborLists {
+    offsets: Vec<usize>,
+    neighbors: Vec<Neighbor>,
+}
+
+impl NeighborLists {
+    /// How many points have a list.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [1.0, 0.0, 0.0]]);
+    /// assert_eq!(NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?.len(), 2);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.offsets.len() - 1
+    }
+
+    /// Whether there are no lists (the cloud was empty).
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3]]);
+    /// assert!(!NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Included)?.is_empty());
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The neighbours of point `index`, nearest first.
+    ///
+    /// # Panics
+    /// When `index >= self.len()`, as slice indexing does.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0]]);
+    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(1, QuerySelf::Excluded)?;
+    /// assert_eq!(lists.of(1)[0].squared_distance, 4.0);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn of(&self, index: usize) -> &[Neighbor] {
+        &self.neighbors[self.offsets[index]..self.offsets[index + 1]]
+    }
+
+    /// Every neighbour of every point, list after list.
+    ///
+    /// ```
+    /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
+    /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0]]);
+    /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(2, QuerySelf::Excluded)?;
+    /// assert_eq!(lists.all().len(), 6);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn all(&self) -> &[Neighbor] {
+        &self.neighbors
+    }
+}
+
+impl NeighborLists {
+    /// The lists the tasks found, each task's in grid order (the grid's
+    /// points have input indices `ids`), put in input order: each point's
+    /// place found first, then the lists copied in parallel, a work unit of
+    /// points each.
+    pub(crate) fn in_input_order(ids: &[u32], found: &[TaskLists]) -> NeighborLists {
+        let len = ids.len();
+        // Where each input index's list sits: its task and its place in it.
+        let mut place = vec![(0u32, 0u32); len];
+        let mut position = 0;
+        for (task, lists) in found.iter().enumerate() {
+            for at in 0..lists.len() {
+                place[ids[position] as usize] = (task as u32, at as u32);
+                position += 1;
+            }
+        }
+        let units = parallel::ranges(len, parallel::CHUNK_LEN);
+        let unit_lens: Vec<usize> = parallel::map_parts(units.clone(), |_, unit| {
+            place[unit]
+                .iter()
+                .map(|&(task, at)| found[task as usize].list(at as usize).len())
+                .sum()
+        });
+        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
+            for &(task, at) in &place[units[unit].clone()] {
+                piece.extend_from_slice(found[task as usize].list(at as usize));
+            }
+        });
+        let mut offsets = Vec::with_capacity(len + 1);
+        offsets.push(0);
+        for &(task, at) in &place {
+            let last = offsets[offsets.len() - 1];
+            offsets.push(last + found[task as usize].list(at as usize).len());
+        }
+        NeighborLists { offsets, neighbors }
+    }
+}
+
+/// The lists one task found, in its grid order.
+#[derive(Default)]
+pub(crate) struct TaskLists {
+    ends: Vec<usize>,
+    neighbors: Vec<Neighbor>,
+}
+
+impl TaskLists {
+    /// Adds the next query's list.
+    pub(crate) fn push(&mut self, list: &[Neighbor]) {
+        self.neighbors.extend_from_slice(list);
+        self.ends.push(self.neighbors.len());
+    }
+
+    /// How many lists there are.
+    fn len(&self) -> usize {
+        self.ends.len()
+    }
+
+    /// The list of the `at`-th query.
+    fn list(&self, at: usize) -> &[Neighbor] {
+        let start = if at == 0 { 0 } else { self.ends[at - 1] };
+        &self.neighbors[start..self.ends[at]]
+    }
+}

@@ -1,0 +1,107 @@
+//! Ranking a query's candidates: each one's squared distance and index
+//! packed into a `u64` key, so that one integer selection orders them
+//! nearest first with ties broken by index, whatever path found them.
+
+use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::lists::Neighbor;
+
+/// A grid to search and how its points' ids lead to cloud indices: the
+/// index's own grid (ids are indices), or a coarsening of it (ids are
+/// positions in the index's grid, `through` its ids).
+#[derive(Clone, Copy)]
+pub(crate) struct Layer<'g> {
+    pub(crate) grid: &'g NeighborGrid,
+    pub(crate) through: Option<&'g [u32]>,
+}
+
+impl<'g> Layer<'g> {
+    /// The index's own grid.
+    pub(crate) fn fine(grid: &'g NeighborGrid) -> Self {
+        Layer { grid, through: None }
+    }
+}
+
+/// The sort keys (squared distance above index) of the points at positions
+/// `run` of `layer` whose squared distance from `query` is `<= threshold`,
+/// skipping the point `skip`.
+#[inline(always)]
+pub(crate) fn push_keys(
+    layer: Layer<'_>,
+    query: [f32; 3],
+    run: std::ops::Range<usize>,
+    skip: Option<u32>,
+    threshold: f32,
+    keys: &mut Vec<u64>,
+) {
+    let [xs, ys, zs] = layer.grid.columns();
+    let ids = &layer.grid.ids()[run.clone()];
+    for (offset, &id) in ids.iter().enumerate() {
+        let at = run.start + offset;
+        let [dx, dy, dz] = [xs[at] - query[0], ys[at] - query[1], zs[at] - query[2]];
+        let squared = (dx * dx + dy * dy) + dz * dz;
+        let index = layer.through.map_or(id, |through| through[id as usize]);
+        if squared <= threshold && Some(index) != skip {
+            keys.push(u64::from(squared.to_bits()) << 32 | u64::from(index));
+        }
+    }
+}
+
+/// The `keys` within `radius`, at most `max` of them, nearest first, into
+/// `found`.
+pub(crate) fn finish_radius(keys: &mut Vec<u64>, radius: f64, max: Option<usize>, found: &mut Vec<Neighbor>) {
+    let limit = radius * radius;
+    keys.retain(|&key| f64::from(f32::from_bits((key >> 32) as u32)) <= limit);
+    let kept = max.map_or(keys.len(), |max| max.min(keys.len()));
+    select_nearest(keys, kept);
+    found.extend(keys[..kept].iter().map(|&key| neighbor_of(key)));
+}
+
+/// The first `count` of `keys` made the smallest, in ascending order.
+pub(crate) fn select_nearest(keys: &mut [u64], count: usize) {
+    if count == 0 {
+        return;
+    }
+    if count < keys.len() {
+        keys.select_nth_unstable(count - 1);
+    }
+    keys[..count].sort_unstable();
+}
+
+/// The neighbour a sort key stands for.
+pub(crate) fn neighbor_of(key: u64) -> Neighbor {
+    Neighbor {
+        index: key as u32,
+        squared_distance: f32::from_bits((key >> 32) as u32),
+    }
+}
+
+/// Reusable buffers of one task, and the runs of the last block gathered:
+/// queries in grid order come cell by cell, so most reuse their cell's.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    pub(crate) keys: Vec<u64>,
+    cursors: Vec<Option<usize>>,
+    pub(crate) runs: Vec<std::ops::Range<usize>>,
+    runs_of: Option<([u64; 3], u64)>,
+}
+
+impl Scratch {
+    /// The runs of grid positions of the block within `radius` cells of
+    /// `cell`, into `self.runs` (kept when they are that block's already).
+    pub(crate) fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {
+        if self.runs_of == Some((cell, radius)) {
+            return;
+        }
+        let side = (2 * radius + 1) as usize;
+        self.cursors.clear();
+        self.cursors.resize(side * side, None);
+        self.runs.clear();
+        let runs = &mut self.runs;
+        grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
+            if !run.is_empty() {
+                runs.push(run);
+            }
+        });
+        self.runs_of = Some((cell, radius));
+    }
+}
