@@ -168,6 +168,11 @@ fn position_cell(grid: &NeighborGrid, from: Option<usize>, position: u32) -> usi
 
 /// Copies the points of the block of cells within `radius` cells of the
 /// cell at `coordinates` into `scratch`, advancing one cursor per row.
+///
+/// The rows are walked here rather than through
+/// [`NeighborGrid::for_each_block_run`], whose closure made the whole search
+/// slower (the `statistical_outliers` bench shows it); both take each row's
+/// run from [`NeighborGrid::row_run`].
 #[inline(always)]
 fn gather_block(
     grid: &NeighborGrid,
