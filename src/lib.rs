@@ -32,6 +32,12 @@
 //! | plane | [`segment_point_cloud_using_plane`] | [`PointCloud::segment_plane`] with [`PlaneSegmentation`], giving a [`PlaneFit`] |
 //! | plane | [`calculate_plane_normal`] | [`Plane::normal`] |
 //! | cloud | [`calculate_point_cloud_centroid`] | [`PointCloud::centroid`] |
+//! | transforms | [`apply_transform_to_point_cloud`] | [`PointCloud::transformed`], [`PointCloud::transform_in_place`] with [`AffineTransform`] |
+//! | transforms | [`scale_point_cloud`] | [`PointCloud::scaled`] |
+//! | cloud | [`add_point_clouds`] | [`PointCloud::concatenated`], saying which [`DroppedAttributes`] |
+//! | boxes | [`calculate_axis_aligned_bounding_box`] | [`PointCloud::axis_aligned_bounding_box`], giving an [`Aabb`] |
+//! | crops | [`filter_point_cloud_using_bounding_box`], [`filter_point_cloud_using_pass_through_filter`] | [`PointCloud::filter_by_box`], [`PointCloud::box_indices`] |
+//! | downsampling | [`filter_point_cloud_using_uniform_downsampling`] | [`PointCloud::every_nth`] |
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
 //! | outliers | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] with [`OutlierRemoval`] |
@@ -98,6 +104,7 @@
 #![deny(unsafe_code)]
 #![deny(missing_docs)]
 
+mod boxes;
 mod check;
 mod cloud;
 mod error;
@@ -109,6 +116,7 @@ mod outliers;
 mod plane;
 mod sdk;
 pub mod synthetic;
+mod transform;
 #[cfg(any(feature = "render", feature = "rerun"))]
 mod view;
 mod voxel;
@@ -118,7 +126,8 @@ pub use view::render;
 #[cfg(feature = "rerun")]
 pub use view::rerun_log;
 
-pub use cloud::{CloudParts, Partition, PointCloud};
+pub use boxes::Aabb;
+pub use cloud::{CloudParts, DroppedAttributes, Partition, PointCloud};
 pub use error::{Error, Result};
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
@@ -126,10 +135,13 @@ pub use noise::WhiteNoise;
 pub use outliers::OutlierRemoval;
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use sdk::{
-    calculate_plane_normal, calculate_point_cloud_centroid,
+    PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
+    calculate_axis_aligned_bounding_box, calculate_plane_normal, calculate_point_cloud_centroid,
+    filter_point_cloud_using_bounding_box, filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
-    filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_voxel_downsampling,
-    project_point_cloud_to_plane, project_point_cloud_to_plane_defined_by_point_normal,
-    segment_point_cloud_using_plane,
+    filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_uniform_downsampling,
+    filter_point_cloud_using_voxel_downsampling, project_point_cloud_to_plane,
+    project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_plane,
 };
+pub use transform::AffineTransform;

@@ -251,3 +251,24 @@ fn a_scan_with_flying_pixels_matches_the_brute_force_on_a_sample() {
         );
     }
 }
+
+#[test]
+fn one_repeated_point_answers_any_radius_and_k() {
+    // Its grid's cells are far smaller than any radius asked.
+    let cloud = PointCloud::new(vec![Point3::new(1e5, -2.5, 7.0); 50]);
+    let index = NeighborIndex::new(&cloud).unwrap();
+    for radius in [1e-30, 1.0, 1e30] {
+        let lists = index
+            .within_radius_of_each(radius, None, QuerySelf::Excluded)
+            .unwrap();
+        assert!(
+            (0..50).all(|i| lists.of(i).len() == 49 && lists.of(i).iter().all(|n| n.squared_distance == 0.0))
+        );
+        assert_eq!(index.within_radius([1e5, -2.5, 7.0], radius).unwrap().len(), 50);
+    }
+    let nearest = index.k_nearest_of_each(49, QuerySelf::Excluded).unwrap();
+    assert_eq!(
+        nearest.of(3).iter().map(|n| n.index).collect::<Vec<_>>(),
+        (0..50).filter(|&i| i != 3).collect::<Vec<u32>>()
+    );
+}

@@ -3,14 +3,17 @@
 pub(crate) mod buffers;
 mod centroid;
 pub(crate) mod compaction;
+mod concat;
 mod interop;
 mod partition;
 #[cfg(feature = "serde")]
 mod serialization;
+mod stride;
 
 use nalgebra::{Point3, Vector3};
 
 pub(crate) use centroid::mean_of;
+pub use concat::DroppedAttributes;
 pub use partition::Partition;
 
 use crate::error::{Error, Result};
@@ -240,6 +243,11 @@ impl PointCloud {
     /// length cannot change through a slice, so the invariant holds.
     pub(crate) fn positions_mut(&mut self) -> &mut [Point3<f32>] {
         &mut self.positions
+    }
+
+    /// The normals, to change in place (their count cannot change).
+    pub(crate) fn normals_mut(&mut self) -> Option<&mut [Vector3<f32>]> {
+        self.normals.as_deref_mut()
     }
 
     /// Replaces every normal, where the cloud has normals, by `normal`.

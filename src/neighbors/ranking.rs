@@ -92,6 +92,10 @@ impl Scratch {
         if self.runs_of == Some((cell, radius)) {
             return;
         }
+        self.runs_of = Some((cell, radius));
+        // A block wider than the grid holds all of it: no wider one is needed
+        // (a cloud of one repeated point has cells far smaller than any radius).
+        let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
         let side = (2 * radius + 1) as usize;
         self.cursors.clear();
         self.cursors.resize(side * side, None);
@@ -102,6 +106,5 @@ impl Scratch {
                 runs.push(run);
             }
         });
-        self.runs_of = Some((cell, radius));
     }
 }

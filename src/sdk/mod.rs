@@ -1,0 +1,25 @@
+//! The SDK's skills under their Python names and argument order, one file a
+//! family. Each function checks the SDK parameters, builds the typed values
+//! and calls the idiomatic method it names, so there is one kernel per
+//! operation.
+
+mod geometry;
+mod pipeline;
+mod plane;
+
+pub use geometry::{
+    PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
+    calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,
+    filter_point_cloud_using_pass_through_filter, filter_point_cloud_using_uniform_downsampling,
+    scale_point_cloud,
+};
+pub use pipeline::{
+    filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_voxel_downsampling,
+};
+pub use plane::{
+    calculate_plane_normal, calculate_point_cloud_centroid,
+    filter_point_cloud_using_plane_defined_by_point_normal_proximity,
+    filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
+    project_point_cloud_to_plane, project_point_cloud_to_plane_defined_by_point_normal,
+    segment_point_cloud_using_plane,
+};
