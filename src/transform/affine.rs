@@ -32,6 +32,10 @@ use crate::error::{Error, Result};
 pub struct AffineTransform {
     matrix: Matrix4<f64>,
     normal_matrix: Matrix3<f64>,
+    /// The top three rows of `matrix`, as the kernels read them.
+    rows: [[f64; 4]; 3],
+    /// The rows of `normal_matrix`.
+    normal_rows: [[f64; 3]; 3],
 }
 
 impl AffineTransform {
@@ -55,9 +59,19 @@ impl AffineTransform {
     /// ```
     #[must_use]
     pub fn identity() -> Self {
+        Self::of_parts(Matrix4::identity(), Matrix3::identity())
+    }
+
+    /// The transform of `matrix`, whose linear part's inverse transpose is
+    /// `normal_matrix`.
+    fn of_parts(matrix: Matrix4<f64>, normal_matrix: Matrix3<f64>) -> Self {
         AffineTransform {
-            matrix: Matrix4::identity(),
-            normal_matrix: Matrix3::identity(),
+            matrix,
+            normal_matrix,
+            rows: std::array::from_fn(|row| std::array::from_fn(|column| matrix[(row, column)])),
+            normal_rows: std::array::from_fn(|row| {
+                std::array::from_fn(|column| normal_matrix[(row, column)])
+            }),
         }
     }
 
@@ -106,10 +120,9 @@ impl AffineTransform {
         let singular = linear.singular_values();
         let (smallest, largest) = (singular.min(), singular.max());
         match linear.try_inverse() {
-            Some(inverse) if smallest > Self::MIN_SINGULAR_RATIO * largest => Ok(AffineTransform {
-                matrix,
-                normal_matrix: inverse.transpose(),
-            }),
+            Some(inverse) if smallest > Self::MIN_SINGULAR_RATIO * largest => {
+                Ok(Self::of_parts(matrix, inverse.transpose()))
+            }
             _ => invalid(format!(
                 "must have an invertible linear part, got singular values from {smallest:e} to {largest:e}"
             )),
@@ -158,10 +171,7 @@ impl AffineTransform {
         matrix
             .fixed_view_mut::<3, 1>(0, 3)
             .copy_from(&(-(inverse * translation)));
-        AffineTransform {
-            matrix,
-            normal_matrix: linear.transpose(),
-        }
+        Self::of_parts(matrix, linear.transpose())
     }
 
     /// The image of `point`, in f64.
@@ -181,8 +191,7 @@ impl AffineTransform {
     /// z) + t`: the one formula of the cloud kernels and [`AffineTransform::apply`].
     #[inline(always)]
     pub(crate) fn map(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
-        let m = &self.matrix;
-        [0, 1, 2].map(|row| ((m[(row, 0)] * x + m[(row, 1)] * y) + m[(row, 2)] * z) + m[(row, 3)])
+        self.rows.map(|[a, b, c, t]| ((a * x + b * y) + c * z) + t)
     }
 
     /// The image of a surface normal: by the inverse transpose of the linear
@@ -206,8 +215,7 @@ impl AffineTransform {
     /// [`AffineTransform::apply_to_normal`] on plain coordinates.
     #[inline(always)]
     pub(crate) fn map_normal(&self, [x, y, z]: [f64; 3]) -> [f64; 3] {
-        let m = &self.normal_matrix;
-        let mapped = [0, 1, 2].map(|row| (m[(row, 0)] * x + m[(row, 1)] * y) + m[(row, 2)] * z);
+        let mapped = self.normal_rows.map(|[a, b, c]| (a * x + b * y) + c * z);
         let length = ((mapped[0] * mapped[0] + mapped[1] * mapped[1]) + mapped[2] * mapped[2]).sqrt();
         if length > 0.0 {
             mapped.map(|value| value / length)
