@@ -38,6 +38,8 @@
 //! | boxes | [`calculate_axis_aligned_bounding_box`] | [`PointCloud::axis_aligned_bounding_box`], giving an [`Aabb`] |
 //! | crops | [`filter_point_cloud_using_bounding_box`], [`filter_point_cloud_using_pass_through_filter`] | [`PointCloud::filter_by_box`], [`PointCloud::box_indices`] |
 //! | downsampling | [`filter_point_cloud_using_uniform_downsampling`] | [`PointCloud::every_nth`] |
+//! | segmentation | [`segment_point_cloud_using_color`] | [`PointCloud::filter_by_color`], [`PointCloud::color_indices`] |
+//! | segmentation | [`segment_point_cloud_using_vector_proximity`] | [`PointCloud::filter_by_line_distance`], [`PointCloud::line_distance_indices`] with [`Line`] |
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
 //! | outliers | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] with [`OutlierRemoval`] |
@@ -115,6 +117,7 @@ mod noise;
 mod outliers;
 mod plane;
 mod sdk;
+mod segment;
 pub mod synthetic;
 mod transform;
 #[cfg(any(feature = "render", feature = "rerun"))]
@@ -142,6 +145,8 @@ pub use sdk::{
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_uniform_downsampling,
     filter_point_cloud_using_voxel_downsampling, project_point_cloud_to_plane,
-    project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_plane,
+    project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_color,
+    segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity,
 };
+pub use segment::Line;
 pub use transform::AffineTransform;

@@ -100,4 +100,29 @@ pub const ENTRIES: &[Entry] = &[
             Ok(cloud_only(thinned, "Kept every 5th point:"))
         },
     },
+    Entry {
+        name: "segment_point_cloud_using_color",
+        sample: CANS,
+        run: |cloud| {
+            // The cans' red, as the sample scene paints them.
+            let red = vitreous::segment_point_cloud_using_color(cloud, &[200.0, 40.0, 40.0], 60.0)?;
+            Ok(cloud_only(red, "Kept"))
+        },
+    },
+    Entry {
+        name: "segment_point_cloud_using_vector_proximity",
+        sample: ENGINE,
+        run: |cloud| {
+            // A vertical line through the cloud's centroid, as an axis to cut along.
+            let centroid = vitreous::calculate_point_cloud_centroid(cloud)?;
+            let near = vitreous::segment_point_cloud_using_vector_proximity(
+                cloud,
+                centroid,
+                [0.0, 0.0, 1.0],
+                40.0,
+                false,
+            )?;
+            Ok(cloud_only(near, "Kept"))
+        },
+    },
 ];

@@ -1,11 +1,13 @@
 //! Everyday geometry under the SDK's names: transforms, scaling, joining,
-//! bounding boxes, box and pass-through crops, uniform downsampling.
+//! bounding boxes, box and pass-through crops, uniform downsampling, colour
+//! and line segmentation.
 
 use nalgebra::Point3;
 
 use crate::boxes::Aabb;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
+use crate::segment::Line;
 use crate::transform::AffineTransform;
 
 /// Applies the 4x4 `transformation_matrix` (row-major, as numpy writes it)
@@ -201,4 +203,84 @@ pub fn filter_point_cloud_using_uniform_downsampling(
 ) -> Result<PointCloud> {
     crate::cloud::compaction::check_finite(point_cloud.positions())?;
     point_cloud.every_nth(step_size)
+}
+
+/// Keeps the points whose RGB colour lies within `color_distance_threshold`
+/// of `target_color` (inclusive): the Euclidean distance over R, G and B in
+/// 0-255 units (the SDK does not name its metric). `target_color` has 3 or 4
+/// channels, each in `[0, 255]`; a fourth (alpha) is ignored, as the cloud's
+/// colours have none. See [`PointCloud::filter_by_color`].
+///
+/// # Errors
+/// A cloud without colours (naming `point_cloud`); `target_color` of another
+/// length or with a channel outside `[0, 255]`; `color_distance_threshold`
+/// not finite or `<= 0`; a non-finite position.
+///
+/// ```
+/// use nalgebra::Point3;
+/// use vitreous::{PointCloud, segment_point_cloud_using_color};
+///
+/// let cloud = PointCloud::new(vec![Point3::origin(); 2]).with_colors(vec![[255, 0, 0], [0, 255, 0]])?;
+/// assert_eq!(segment_point_cloud_using_color(&cloud, &[250.0, 5.0, 0.0, 255.0], 10.0)?.len(), 1);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn segment_point_cloud_using_color(
+    point_cloud: &PointCloud,
+    target_color: &[f64],
+    color_distance_threshold: f64,
+) -> Result<PointCloud> {
+    let [r, g, b] = match *target_color {
+        [r, g, b] | [r, g, b, _] => [r, g, b],
+        _ => {
+            return Err(Error::parameter(
+                "target_color",
+                format!("must have 3 or 4 channels, got {}", target_color.len()),
+            ));
+        }
+    };
+    if let [.., alpha] = *target_color
+        && target_color.len() == 4
+        && !(0.0..=255.0).contains(&alpha)
+    {
+        return Err(Error::parameter(
+            "target_color",
+            format!("must have channels in [0, 255], got alpha {alpha}"),
+        ));
+    }
+    point_cloud.filter_by_color([r, g, b], color_distance_threshold)
+}
+
+/// Keeps the points within `distance_threshold` (inclusive) of the infinite
+/// line through `reference_point` along `reference_vector` (any non-zero
+/// length: it is normalised, where the SDK asks for a unit vector), or, with
+/// `keep_outliers`, the others. See [`PointCloud::filter_by_line_distance`].
+///
+/// # Errors
+/// `reference_point` or `reference_vector` not finite, a zero vector,
+/// `distance_threshold` not finite or `<= 0`; a non-finite position.
+///
+/// ```
+/// use nalgebra::Point3;
+/// use vitreous::{PointCloud, segment_point_cloud_using_vector_proximity};
+///
+/// let cloud = PointCloud::new(vec![Point3::new(0.1, 0.0, 5.0), Point3::new(2.0, 0.0, 0.0)]);
+/// let near = segment_point_cloud_using_vector_proximity(&cloud, [0.0; 3], [0.0, 0.0, 3.0], 0.5, false)?;
+/// let far = segment_point_cloud_using_vector_proximity(&cloud, [0.0; 3], [0.0, 0.0, 3.0], 0.5, true)?;
+/// assert_eq!((near.positions()[0].x, far.positions()[0].x), (0.1, 2.0));
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn segment_point_cloud_using_vector_proximity(
+    point_cloud: &PointCloud,
+    reference_point: impl Into<Point3<f64>>,
+    reference_vector: impl Into<nalgebra::Vector3<f64>>,
+    distance_threshold: f64,
+    keep_outliers: bool,
+) -> Result<PointCloud> {
+    let line = Line::new(reference_point, reference_vector)?;
+    if keep_outliers {
+        let near = point_cloud.line_distance_indices(&line, distance_threshold)?;
+        point_cloud.select(&crate::cloud::Partition::from_kept(near, point_cloud.len()).removed)
+    } else {
+        point_cloud.filter_by_line_distance(&line, distance_threshold)
+    }
 }

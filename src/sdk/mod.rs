@@ -11,7 +11,7 @@ pub use geometry::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,
     filter_point_cloud_using_pass_through_filter, filter_point_cloud_using_uniform_downsampling,
-    scale_point_cloud,
+    scale_point_cloud, segment_point_cloud_using_color, segment_point_cloud_using_vector_proximity,
 };
 pub use pipeline::{
     filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_voxel_downsampling,
