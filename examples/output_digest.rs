@@ -187,7 +187,7 @@ fn main() -> vitreous::Result<()> {
             .file_name()
             .map_or_else(String::new, |name| name.to_string_lossy().into_owned());
         report("load", &scene, Digest::new().cloud(&cloud));
-        let scale = 0.002 * extent(&cloud);
+        let scale = 0.002 * extent(&cloud)?;
         for size in [scale, 4.0 * scale] {
             report(
                 "voxel",
@@ -221,11 +221,6 @@ const REAL_SCANS: [&str; 4] = [
 ];
 
 /// The largest side of the cloud's bounding box.
-fn extent(cloud: &PointCloud) -> f64 {
-    (0..3)
-        .map(|axis| {
-            let values = cloud.positions().iter().map(|p| f64::from(p[axis]));
-            values.clone().fold(f64::NEG_INFINITY, f64::max) - values.fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
+fn extent(cloud: &PointCloud) -> vitreous::Result<f64> {
+    Ok(cloud.axis_aligned_bounding_box()?.extent().max())
 }

@@ -40,9 +40,10 @@ impl Centred {
             centroid,
         })
     }
+}
 
-    /// `point` in the centred frame, rounded once to f32.
-    pub(crate) fn centre(&self, point: Point3<f64>) -> [f32; 3] {
-        (point.coords - self.centroid).cast::<f32>().into()
-    }
+/// `point` in the frame centred on `centroid`, rounded once to f32: how a
+/// query meets the points [`Centred::of`] centred.
+pub(crate) fn centre(centroid: &Vector3<f64>, point: Point3<f64>) -> [f32; 3] {
+    (point.coords - centroid).cast::<f32>().into()
 }

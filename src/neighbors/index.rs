@@ -8,12 +8,12 @@ use std::num::NonZeroUsize;
 use std::sync::OnceLock;
 
 use kiddo::{KdTree, SquaredEuclidean};
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::kernel::parallel;
-use crate::neighbors::centred::Centred;
+use crate::neighbors::centred::{Centred, centre};
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::lists::{Neighbor, NeighborLists, QuerySelf, TaskLists};
 use crate::neighbors::ranking::{Layer, Scratch, finish_radius, neighbor_of, push_keys, select_nearest};
@@ -62,7 +62,8 @@ const QUERIES_PER_TASK: usize = 4096;
 /// ```
 pub struct NeighborIndex<'a> {
     positions: &'a [Point3<f32>],
-    centred: Centred,
+    /// The centroid the grid's coordinates are centred on.
+    centroid: Vector3<f64>,
     grid: NeighborGrid,
     tree: OnceLock<NeighbourTree>,
 }
@@ -97,6 +98,8 @@ impl<'a> NeighborIndex<'a> {
                 ),
             ));
         }
+        // The grid keeps the centred coordinates in its own columns; the
+        // centred copy is dropped once the grid is built.
         let centred = Centred::of(positions)?;
         let cell_size = if positions.len() > CELL_NEIGHBORS {
             typical_kth_distance(&centred.points, CELL_NEIGHBORS) * CELLS_PER_DISTANCE
@@ -106,7 +109,7 @@ impl<'a> NeighborIndex<'a> {
         let grid = NeighborGrid::new(&centred.points, centred.low, centred.high, cell_size);
         Ok(NeighborIndex {
             positions,
-            centred,
+            centroid: centred.centroid,
             grid,
             tree: OnceLock::new(),
         })
@@ -155,7 +158,7 @@ impl<'a> NeighborIndex<'a> {
         let mut scratch = Scratch::default();
         let mut found = Vec::with_capacity(k);
         let own_cell = self.grid.cell_of(query);
-        if !self.k_nearest_in_blocks(query, own_cell, None, k, 1, &mut scratch, &mut found) {
+        if !self.k_nearest_in_blocks(query, own_cell, None, k, &mut scratch, &mut found) {
             self.k_nearest_by_tree(query, None, k, &mut scratch, &mut found);
         }
         Ok(found)
@@ -193,7 +196,7 @@ impl<'a> NeighborIndex<'a> {
                 let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
                 found.clear();
                 let own_cell = self.grid.cell_of(query);
-                if !self.k_nearest_in_blocks(query, own_cell, skip, k, 1, &mut scratch, &mut found) {
+                if !self.k_nearest_in_blocks(query, own_cell, skip, k, &mut scratch, &mut found) {
                     self.k_nearest_by_tree(query, skip, k, &mut scratch, &mut found);
                 }
                 lists.push(&found);
@@ -220,7 +223,7 @@ impl<'a> NeighborIndex<'a> {
         let query = self.query_point(point.into())?;
         let mut scratch = Scratch::default();
         let mut found = Vec::new();
-        if self.radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
+        if radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
             self.within_radius_of(
                 Layer::fine(&self.grid),
                 query,
@@ -268,7 +271,7 @@ impl<'a> NeighborIndex<'a> {
         }
         // A radius of many cells is searched on a coarser grid of whole
         // cells, whose blocks span a few cells again.
-        let span = self.radius_span(&self.grid, radius);
+        let span = radius_span(&self.grid, radius);
         let coarse = (span > MAX_BLOCK_RADIUS).then(|| self.grid.coarsened(span.div_ceil(2)));
         let layer = match &coarse {
             Some(coarse) => Layer {
@@ -312,7 +315,7 @@ impl<'a> NeighborIndex<'a> {
 
     /// `point` in the index's centred frame.
     fn query_point(&self, point: Point3<f64>) -> Result<[f32; 3]> {
-        let centred = self.centred.centre(point);
+        let centred = centre(&self.centroid, point);
         if centred.iter().all(|value| value.is_finite()) {
             Ok(centred)
         } else {
@@ -344,7 +347,7 @@ impl<'a> NeighborIndex<'a> {
     }
 
     /// The `k` nearest of `query` (skipping the point `skip`) into `found`,
-    /// from blocks of `first_radius` cells up to [`MAX_BLOCK_RADIUS`] around
+    /// from blocks of 1 cell up to [`MAX_BLOCK_RADIUS`] around
     /// `cell`; `false` when none of them settles it.
     #[allow(clippy::too_many_arguments)]
     fn k_nearest_in_blocks(
@@ -353,11 +356,10 @@ impl<'a> NeighborIndex<'a> {
         cell: [u64; 3],
         skip: Option<u32>,
         k: usize,
-        first_radius: u64,
         scratch: &mut Scratch,
         found: &mut Vec<Neighbor>,
     ) -> bool {
-        for radius in first_radius..=MAX_BLOCK_RADIUS {
+        for radius in 1..=MAX_BLOCK_RADIUS {
             scratch.gather_runs(&self.grid, cell, radius);
             scratch.keys.clear();
             for run in &scratch.runs {
@@ -452,13 +454,6 @@ impl<'a> NeighborIndex<'a> {
         }
     }
 
-    /// How many cells of `grid` around a query's own the block holding a
-    /// ball of `radius` must reach: one more than the radius spans, with a
-    /// margin far above the rounding of the cell assignment.
-    fn radius_span(&self, grid: &NeighborGrid, radius: f64) -> u64 {
-        (radius / grid.cell_size * (1.0 + 1e-5)).min(f64::from(u32::MAX)) as u64 + 1
-    }
-
     /// Every point within `radius` of `query` (skipping `skip`), at most
     /// `max` of them, nearest first, into `found`: from the block of cells of
     /// `layer` that holds the whole ball.
@@ -474,7 +469,7 @@ impl<'a> NeighborIndex<'a> {
         found: &mut Vec<Neighbor>,
     ) {
         let cell = layer.grid.cell_of(query);
-        let block = self.radius_span(layer.grid, radius);
+        let block = radius_span(layer.grid, radius);
         scratch.gather_runs(layer.grid, cell, block);
         scratch.keys.clear();
         let threshold = ((radius * radius) as f32).next_up();
@@ -501,4 +496,11 @@ impl<'a> NeighborIndex<'a> {
         );
         finish_radius(&mut scratch.keys, radius, None, found);
     }
+}
+
+/// How many cells of `grid` around a query's own the block holding a
+/// ball of `radius` must reach: one more than the radius spans, with a
+/// margin far above the rounding of the cell assignment.
+fn radius_span(grid: &NeighborGrid, radius: f64) -> u64 {
+    (radius / grid.cell_size * (1.0 + 1e-5)).min(f64::from(u32::MAX)) as u64 + 1
 }

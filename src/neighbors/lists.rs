@@ -142,24 +142,22 @@ impl NeighborLists {
                 position += 1;
             }
         }
-        let units = parallel::ranges(len, parallel::CHUNK_LEN);
-        let unit_lens: Vec<usize> = parallel::map_parts(units.clone(), |_, unit| {
-            place[unit]
-                .iter()
-                .map(|&(task, at)| found[task as usize].list(at as usize).len())
-                .sum()
-        });
-        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
-            for &(task, at) in &place[units[unit].clone()] {
-                piece.extend_from_slice(found[task as usize].list(at as usize));
-            }
-        });
+        let list = |&(task, at): &(u32, u32)| found[task as usize].list(at as usize);
         let mut offsets = Vec::with_capacity(len + 1);
         offsets.push(0);
-        for &(task, at) in &place {
-            let last = offsets[offsets.len() - 1];
-            offsets.push(last + found[task as usize].list(at as usize).len());
+        for place in &place {
+            offsets.push(offsets[offsets.len() - 1] + list(place).len());
         }
+        let units = parallel::ranges(len, parallel::CHUNK_LEN);
+        let unit_lens: Vec<usize> = units
+            .iter()
+            .map(|unit| offsets[unit.end] - offsets[unit.start])
+            .collect();
+        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
+            for place in &place[units[unit].clone()] {
+                piece.extend_from_slice(list(place));
+            }
+        });
         NeighborLists { offsets, neighbors }
     }
 }

@@ -229,8 +229,15 @@ pub fn segment_point_cloud_using_color(
     target_color: &[f64],
     color_distance_threshold: f64,
 ) -> Result<PointCloud> {
-    let [r, g, b] = match *target_color {
-        [r, g, b] | [r, g, b, _] => [r, g, b],
+    let rgb = match *target_color {
+        [r, g, b] => [r, g, b],
+        [r, g, b, alpha] if (0.0..=255.0).contains(&alpha) => [r, g, b],
+        [.., alpha] if target_color.len() == 4 => {
+            return Err(Error::parameter(
+                "target_color",
+                format!("must have channels in [0, 255], got alpha {alpha}"),
+            ));
+        }
         _ => {
             return Err(Error::parameter(
                 "target_color",
@@ -238,16 +245,7 @@ pub fn segment_point_cloud_using_color(
             ));
         }
     };
-    if let [.., alpha] = *target_color
-        && target_color.len() == 4
-        && !(0.0..=255.0).contains(&alpha)
-    {
-        return Err(Error::parameter(
-            "target_color",
-            format!("must have channels in [0, 255], got alpha {alpha}"),
-        ));
-    }
-    point_cloud.filter_by_color([r, g, b], color_distance_threshold)
+    point_cloud.filter_by_color(rgb, color_distance_threshold)
 }
 
 /// Keeps the points within `distance_threshold` (inclusive) of the infinite
@@ -279,7 +277,7 @@ pub fn segment_point_cloud_using_vector_proximity(
     let line = Line::new(reference_point, reference_vector)?;
     if keep_outliers {
         let near = point_cloud.line_distance_indices(&line, distance_threshold)?;
-        point_cloud.select(&crate::cloud::Partition::from_kept(near, point_cloud.len()).removed)
+        Ok(point_cloud.gather(&crate::cloud::Partition::from_kept(near, point_cloud.len()).removed))
     } else {
         point_cloud.filter_by_line_distance(&line, distance_threshold)
     }
