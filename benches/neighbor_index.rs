@@ -15,20 +15,6 @@ use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 use vitreous::{NeighborIndex, PointCloud, QuerySelf};
 
-/// The radius that holds about `wanted` neighbours of a typical point: the
-/// median distance to the `wanted`-th neighbour over a strided sample.
-fn radius_for(cloud: &PointCloud, wanted: usize) -> f64 {
-    let index = NeighborIndex::new(cloud).unwrap();
-    let mut reach: Vec<f32> = cloud
-        .positions()
-        .iter()
-        .step_by((cloud.len() / 1000).max(1))
-        .map(|p| index.k_nearest(p.cast::<f64>(), wanted + 1).unwrap()[wanted].squared_distance)
-        .collect();
-    let middle = reach.len() / 2;
-    f64::from(*reach.select_nth_unstable_by(middle, f32::total_cmp).1).sqrt()
-}
-
 fn plain_tree(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
     let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
@@ -68,7 +54,7 @@ fn neighbors(c: &mut Criterion) {
                 })
             },
         );
-        let radius = radius_for(&cloud, 30);
+        let radius = common::radius_for(&cloud, 30);
         group.bench_with_input(
             BenchmarkId::new("radius (about 30) of each", &label),
             &index,

@@ -71,6 +71,16 @@ pub enum Error {
         iterations: usize,
     },
 
+    /// The points do not span the dimensions the operation needs: a convex
+    /// hull of coplanar points, an oriented box of collinear ones.
+    #[error("point_cloud is degenerate for {operation}: {reason}")]
+    Degenerate {
+        /// The operation that was asked for.
+        operation: &'static str,
+        /// What the points lack, e.g. "all 12 points are coplanar".
+        reason: String,
+    },
+
     /// A PLY file (or byte stream) that cannot be read as a point cloud:
     /// the [`PlyError`](crate::io::PlyError) says what kind of fault and
     /// where.
@@ -83,6 +93,17 @@ pub enum Error {
     #[error("point_cloud cannot be indexed by the k-d tree: {message}")]
     SpatialIndex {
         /// What the tree reported.
+        message: String,
+    },
+
+    /// A depth image that cannot be read or written as a 16-bit PNG: not a
+    /// PNG, not one grey channel of 16 bits, larger than the limit, or a
+    /// depth the format cannot hold.
+    #[error("{source_name}: {message}")]
+    DepthImage {
+        /// The file, or `<reader>` / `<writer>`.
+        source_name: String,
+        /// What is wrong.
         message: String,
     },
 

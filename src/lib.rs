@@ -36,12 +36,22 @@
 //! | transforms | [`scale_point_cloud`] | [`PointCloud::scaled`] |
 //! | cloud | [`add_point_clouds`] | [`PointCloud::concatenated`], saying which [`DroppedAttributes`] |
 //! | boxes | [`calculate_axis_aligned_bounding_box`] | [`PointCloud::axis_aligned_bounding_box`], giving an [`Aabb`] |
+//! | boxes | [`calculate_oriented_bounding_box`] | [`PointCloud::oriented_bounding_box`] with [`OrientedBoxFit`], giving an [`Obb`] |
+//! | axes | [`estimate_principal_axes`] | [`PointCloud::principal_axes`] with [`PrincipalAxesMethod`] |
+//! | hull | (no SDK name: inside its box, visibility and mesh skills) | [`PointCloud::convex_hull`], giving a [`ConvexHull`] |
+//! | crops | [`filter_point_cloud_using_oriented_bounding_box`] | [`PointCloud::filter_by_oriented_box`], [`PointCloud::oriented_box_indices`] |
 //! | crops | [`filter_point_cloud_using_bounding_box`], [`filter_point_cloud_using_pass_through_filter`] | [`PointCloud::filter_by_box`], [`PointCloud::box_indices`] |
+//! | cameras | [`convert_depth_image_to_point_cloud`] | [`DepthImage::to_point_cloud`], [`DepthImage::to_point_cloud_with_pixels`] with [`PinholeIntrinsics`]; 16-bit PNG by [`DepthImage::read_png`], [`DepthImage::write_png`] |
+//! | visibility | [`filter_point_cloud_using_viewpoint_visibility`] | [`PointCloud::filter_by_visibility`], [`PointCloud::visible_indices`] |
+//! | crops | [`filter_point_cloud_using_mask`] | [`PointCloud::filter_by_mask`], [`PointCloud::mask_indices`] with [`ImageMask`] |
 //! | downsampling | [`filter_point_cloud_using_uniform_downsampling`] | [`PointCloud::every_nth`] |
 //! | segmentation | [`segment_point_cloud_using_color`] | [`PointCloud::filter_by_color`], [`PointCloud::color_indices`] |
 //! | segmentation | [`segment_point_cloud_using_vector_proximity`] | [`PointCloud::filter_by_line_distance`], [`PointCloud::line_distance_indices`] with [`Line`] |
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
+//! | outliers | [`filter_point_cloud_using_radius_outlier_removal`] | [`PointCloud::remove_radius_outliers`], [`PointCloud::radius_inlier_indices`] with [`RadiusOutlierRemoval`] |
+//! | clouds | [`subtract_point_clouds`] | [`PointCloud::subtracted`], [`PointCloud::indices_away_from`] |
+//! | axes | [`estimate_principal_axis_within_radius`] | [`PointCloud::principal_axis_within_radius`] |
 //! | outliers | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] with [`OutlierRemoval`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
@@ -107,9 +117,11 @@
 #![deny(missing_docs)]
 
 mod boxes;
+mod camera;
 mod check;
 mod cloud;
 mod error;
+mod hull;
 pub mod io;
 mod kernel;
 mod neighbors;
@@ -129,24 +141,30 @@ pub use view::render;
 #[cfg(feature = "rerun")]
 pub use view::rerun_log;
 
-pub use boxes::Aabb;
+pub use boxes::{Aabb, Obb, OrientedBoxFit, PrincipalAxesMethod};
+pub use camera::{DepthImage, ImageMask, PinholeIntrinsics};
 pub use cloud::{CloudParts, DroppedAttributes, Partition, PointCloud};
 pub use error::{Error, Result};
+pub use hull::ConvexHull;
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
-pub use outliers::OutlierRemoval;
+pub use outliers::{OutlierRemoval, RadiusOutlierRemoval};
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
-    calculate_axis_aligned_bounding_box, calculate_plane_normal, calculate_point_cloud_centroid,
-    filter_point_cloud_using_bounding_box, filter_point_cloud_using_pass_through_filter,
+    calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
+    calculate_point_cloud_centroid, convert_depth_image_to_point_cloud, estimate_principal_axes,
+    estimate_principal_axis_within_radius, filter_point_cloud_using_bounding_box,
+    filter_point_cloud_using_mask, filter_point_cloud_using_oriented_bounding_box,
+    filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
-    filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_uniform_downsampling,
+    filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,
+    filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
     filter_point_cloud_using_voxel_downsampling, project_point_cloud_to_plane,
     project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_color,
-    segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity,
+    segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity, subtract_point_clouds,
 };
 pub use segment::Line;
 pub use transform::AffineTransform;

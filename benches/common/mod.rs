@@ -1,6 +1,6 @@
 //! What the benches share: the clouds they run on.
 
-use vitreous::{PointCloud, synthetic};
+use vitreous::{NeighborIndex, PointCloud, synthetic};
 
 /// Tabletop scenes of each size from `seed` (positions only when `positions_only`), then
 /// the file named by `VITREOUS_BENCH_PLY`, if any, each with its label.
@@ -23,4 +23,19 @@ pub fn clouds(sizes: &[usize], seed: u64, positions_only: bool) -> Vec<(String, 
         clouds.push((format!("file-{}", cloud.len()), cloud));
     }
     clouds
+}
+
+/// The radius that holds about `wanted` neighbours of a typical point: the
+/// median distance to the `wanted`-th neighbour over a strided sample.
+#[allow(dead_code, reason = "each bench is its own crate and not all of them use it")]
+pub fn radius_for(cloud: &PointCloud, wanted: usize) -> f64 {
+    let index = NeighborIndex::new(cloud).unwrap();
+    let mut reach: Vec<f32> = cloud
+        .positions()
+        .iter()
+        .step_by((cloud.len() / 1000).max(1))
+        .map(|p| index.k_nearest(p.cast::<f64>(), wanted + 1).unwrap()[wanted].squared_distance)
+        .collect();
+    let middle = reach.len() / 2;
+    f64::from(*reach.select_nth_unstable_by(middle, f32::total_cmp).1).sqrt()
 }

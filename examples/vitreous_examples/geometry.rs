@@ -1,18 +1,7 @@
 //! Everyday geometry's entries: transforms, scaling, joining, boxes, crops
 //! and uniform downsampling.
 
-use vitreous::PointCloud;
-
-use crate::{CANS, ENGINE, Entry, Outcome};
-
-/// An entry's outcome of a cloud, without a plane.
-fn cloud_only(cloud: PointCloud, what: &str) -> Outcome {
-    Outcome {
-        message: format!("{what} {} points", cloud.len()),
-        cloud: Some(cloud),
-        plane: None,
-    }
-}
+use crate::{CANS, ENGINE, Entry, cloud_only, message_only};
 
 pub const ENTRIES: &[Entry] = &[
     Entry {
@@ -64,13 +53,9 @@ pub const ENTRIES: &[Entry] = &[
         run: |cloud| {
             let [x, y, z, width, height, depth] =
                 vitreous::calculate_axis_aligned_bounding_box(cloud)?.to_sdk_box();
-            Ok(Outcome {
-                cloud: None,
-                plane: None,
-                message: format!(
-                    "Box from [{x:.3}, {y:.3}, {z:.3}], size [{width:.3}, {height:.3}, {depth:.3}]"
-                ),
-            })
+            Ok(message_only(format!(
+                "Box from [{x:.3}, {y:.3}, {z:.3}], size [{width:.3}, {height:.3}, {depth:.3}]"
+            )))
         },
     },
     Entry {
@@ -79,6 +64,48 @@ pub const ENTRIES: &[Entry] = &[
         run: |cloud| {
             let bbox = vitreous::Aabb::from_xyzxyz([-150.0, 150.0, 350.0, 150.0, 550.0, 750.0])?;
             let inside = vitreous::filter_point_cloud_using_bounding_box(cloud, &bbox)?;
+            Ok(cloud_only(inside, "Kept"))
+        },
+    },
+    Entry {
+        name: "calculate_oriented_bounding_box",
+        sample: ENGINE,
+        run: |cloud| {
+            let default = vitreous::calculate_oriented_bounding_box(cloud, false, false)?;
+            let minimal = vitreous::calculate_oriented_bounding_box(cloud, true, false)?;
+            let [cx, cy, cz, width, height, depth, roll, pitch, yaw] = minimal.to_sdk_box();
+            Ok(message_only(format!(
+                "Default box {:.0} mm3, minimal {:.0} mm3: centre [{cx:.1}, {cy:.1}, {cz:.1}], size [{width:.1}, {height:.1}, {depth:.1}], roll-pitch-yaw [{roll:.2}, {pitch:.2}, {yaw:.2}] degrees",
+                default.volume(),
+                minimal.volume()
+            )))
+        },
+    },
+    Entry {
+        name: "estimate_principal_axes",
+        sample: CANS,
+        run: |cloud| {
+            let axes = vitreous::estimate_principal_axes(cloud, "obb")?;
+            let column =
+                |k: usize| format!("[{:.3}, {:.3}, {:.3}]", axes[(0, k)], axes[(1, k)], axes[(2, k)]);
+            Ok(message_only(format!(
+                "Principal axes {}, {}, {}",
+                column(0),
+                column(1),
+                column(2)
+            )))
+        },
+    },
+    Entry {
+        name: "filter_point_cloud_using_oriented_bounding_box",
+        sample: ENGINE,
+        run: |cloud| {
+            // A 200 x 120 x 80 mm box turned 30 degrees about z, around the parts' centre.
+            let centroid = vitreous::calculate_point_cloud_centroid(cloud)?;
+            let oriented_bbox = vitreous::Obb::from_sdk_box([
+                centroid.x, centroid.y, centroid.z, 200.0, 120.0, 80.0, 0.0, 0.0, 30.0,
+            ])?;
+            let inside = vitreous::filter_point_cloud_using_oriented_bounding_box(cloud, &oriented_bbox)?;
             Ok(cloud_only(inside, "Kept"))
         },
     },

@@ -12,7 +12,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+mod camera;
 mod geometry;
+mod neighborhoods;
 mod plane;
 
 use vitreous::{PointCloud, Result};
@@ -34,6 +36,29 @@ struct Entry {
 
 const CANS: &str = "can_vertical_3_downsampled.ply";
 const ENGINE: &str = "engine_parts_0.ply";
+
+/// An outcome of a cloud and no plane, logged as `what` and its size.
+fn cloud_only(cloud: PointCloud, what: &str) -> Outcome {
+    cloud_with_message(format!("{what} {} points", cloud.len()), cloud)
+}
+
+/// An outcome of a cloud and no plane, logged as `message`.
+fn cloud_with_message(message: String, cloud: PointCloud) -> Outcome {
+    Outcome {
+        message,
+        cloud: Some(cloud),
+        plane: None,
+    }
+}
+
+/// An outcome that is only a line to log (a box, an axis).
+fn message_only(message: String) -> Outcome {
+    Outcome {
+        message,
+        cloud: None,
+        plane: None,
+    }
+}
 
 fn cloud_outcome(cloud: PointCloud, plane: [f64; 4], what: &str) -> Outcome {
     Outcome {
@@ -93,7 +118,11 @@ fn log(level: &str, message: &str) {
 
 /// Every entry, family by family.
 fn entries() -> impl Iterator<Item = &'static Entry> {
-    plane::ENTRIES.iter().chain(geometry::ENTRIES)
+    plane::ENTRIES
+        .iter()
+        .chain(geometry::ENTRIES)
+        .chain(camera::ENTRIES)
+        .chain(neighborhoods::ENTRIES)
 }
 
 fn list_entries(unknown: &str) {

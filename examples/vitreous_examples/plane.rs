@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use vitreous::{PointCloud, Result, synthetic::TABLE_PLANE};
 
-use crate::{CANS, ENGINE, Entry, Outcome, cloud_outcome, log};
+use crate::{CANS, ENGINE, Entry, Outcome, cloud_outcome, log, message_only};
 
 /// A point on the docs' table plane: its foot from the sensor at the origin.
 fn table_point() -> [f64; 3] {
@@ -82,14 +82,10 @@ pub const ENTRIES: &[Entry] = &[
         sample: ENGINE,
         run: |cloud| {
             let centroid = vitreous::calculate_point_cloud_centroid(cloud)?;
-            Ok(Outcome {
-                cloud: None,
-                plane: None,
-                message: format!(
-                    "Centroid [{:.3}, {:.3}, {:.3}]",
-                    centroid.x, centroid.y, centroid.z
-                ),
-            })
+            Ok(message_only(format!(
+                "Centroid [{:.3}, {:.3}, {:.3}]",
+                centroid.x, centroid.y, centroid.z
+            )))
         },
     },
     Entry {

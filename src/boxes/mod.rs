@@ -1,6 +1,16 @@
-//! Axis-aligned boxes: [`Aabb`], a cloud's bounding box, and the filters
-//! that keep the points inside a box (the SDK's bounding-box and
-//! pass-through filters), in one vectorised pass as the plane filters.
+//! Boxes: the axis-aligned [`Aabb`] with a cloud's bounding box and the
+//! filters that keep the points inside one (the SDK's bounding-box and
+//! pass-through filters, in one vectorised pass as the plane filters); the
+//! oriented [`Obb`], its fits and filter; the principal axes they share.
+
+mod axes;
+mod calipers;
+mod fit;
+mod oriented;
+
+pub use axes::PrincipalAxesMethod;
+pub use fit::OrientedBoxFit;
+pub use oriented::Obb;
 
 use nalgebra::{Point3, Vector3};
 

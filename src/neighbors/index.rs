@@ -221,22 +221,49 @@ impl<'a> NeighborIndex<'a> {
     pub fn within_radius(&self, point: impl Into<Point3<f64>>, radius: f64) -> Result<Vec<Neighbor>> {
         crate::check::positive("radius", radius)?;
         let query = self.query_point(point.into())?;
-        let mut scratch = Scratch::default();
         let mut found = Vec::new();
-        if radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
-            self.within_radius_of(
-                Layer::fine(&self.grid),
-                query,
-                None,
-                radius,
-                None,
-                &mut scratch,
-                &mut found,
-            );
-        } else {
-            self.within_radius_by_tree(query, radius, &mut scratch, &mut found);
-        }
+        self.search_radius(query, radius, &mut Scratch::default(), &mut found);
         Ok(found)
+    }
+
+    /// The points within `radius` of the centred `query` into `found`: on
+    /// the grid's blocks when the radius spans few cells, else by the tree.
+    fn search_radius(&self, query: [f32; 3], radius: f64, scratch: &mut Scratch, found: &mut Vec<Neighbor>) {
+        if radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
+            self.within_radius_of(Layer::fine(&self.grid), query, None, radius, None, scratch, found);
+        } else {
+            self.within_radius_by_tree(query, radius, scratch, found);
+        }
+    }
+
+    /// `decide(point, neighbours)` for each of `points` with its neighbours
+    /// within `radius` (inclusive, as [`NeighborIndex::within_radius`]), in
+    /// parallel chunks that reuse the search's buffers: many outside queries
+    /// without a list per query.
+    pub(crate) fn decide_within_radius<F>(
+        &self,
+        points: &[Point3<f32>],
+        radius: f64,
+        decide: F,
+    ) -> Result<Vec<bool>>
+    where
+        F: Fn(&Point3<f32>, &[Neighbor]) -> bool + Sync + Send,
+    {
+        crate::check::positive("radius", radius)?;
+        let chunks = parallel::map_chunks(points, |_, chunk| {
+            let mut scratch = Scratch::default();
+            let mut found = Vec::new();
+            chunk
+                .iter()
+                .map(|point| {
+                    let query = self.query_point(point.cast::<f64>())?;
+                    found.clear();
+                    self.search_radius(query, radius, &mut scratch, &mut found);
+                    Ok(decide(point, &found))
+                })
+                .collect::<Result<Vec<bool>>>()
+        });
+        Ok(chunks.into_iter().collect::<Result<Vec<_>>>()?.concat())
     }
 
     /// Every point within `radius` (inclusive) of every point of the cloud,

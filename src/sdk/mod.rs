@@ -3,15 +3,29 @@
 //! and calls the idiomatic method it names, so there is one kernel per
 //! operation.
 
+mod camera;
 mod geometry;
+mod neighborhoods;
+mod oriented;
 mod pipeline;
 mod plane;
 
+pub use camera::{
+    convert_depth_image_to_point_cloud, filter_point_cloud_using_mask,
+    filter_point_cloud_using_viewpoint_visibility,
+};
 pub use geometry::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,
     filter_point_cloud_using_pass_through_filter, filter_point_cloud_using_uniform_downsampling,
     scale_point_cloud, segment_point_cloud_using_color, segment_point_cloud_using_vector_proximity,
+};
+pub use neighborhoods::{
+    estimate_principal_axis_within_radius, filter_point_cloud_using_radius_outlier_removal,
+    subtract_point_clouds,
+};
+pub use oriented::{
+    calculate_oriented_bounding_box, estimate_principal_axes, filter_point_cloud_using_oriented_bounding_box,
 };
 pub use pipeline::{
     filter_point_cloud_using_statistical_outlier_removal, filter_point_cloud_using_voxel_downsampling,

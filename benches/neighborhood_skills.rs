@@ -1,0 +1,118 @@
+//! Radius outlier removal, cloud subtraction and the principal axis within
+//! a radius at 100k and 1M points of the tabletop scene
+//! (`VITREOUS_BENCH_PLY=<file>` adds a real file), each beside a plain use
+//! of the kiddo k-d tree (or, for the axis, a plain serial scan) in the
+//! same run.
+//!
+//! `cargo bench --bench neighborhood_skills`
+
+use std::hint::black_box;
+
+mod common;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+use rayon::prelude::*;
+use vitreous::{PointCloud, RadiusOutlierRemoval};
+
+fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
+    let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+    let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
+    (points, tree)
+}
+
+fn plain_axis(cloud: &PointCloud, reference: Vector3<f64>, radius: f64) -> Vector3<f64> {
+    let near: Vec<Vector3<f64>> = cloud
+        .positions()
+        .iter()
+        .map(|p| p.coords.cast::<f64>())
+        .filter(|p| (p - reference).norm_squared() <= radius * radius)
+        .collect();
+    let mean = near.iter().sum::<Vector3<f64>>() / near.len() as f64;
+    let covariance = near
+        .iter()
+        .map(|p| (p - mean) * (p - mean).transpose())
+        .sum::<Matrix3<f64>>();
+    let eigen = SymmetricEigen::new(covariance);
+    let top = eigen.eigenvalues.imax();
+    eigen.eigenvectors.column(top).into_owned()
+}
+
+fn skills(c: &mut Criterion) {
+    let mut group = c.benchmark_group("neighborhood_skills");
+    group.sample_size(10);
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 2, true) {
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let radius = common::radius_for(&cloud, 30);
+        let params = RadiusOutlierRemoval::new(10, radius);
+        group.bench_function(
+            BenchmarkId::new("radius_inlier_indices (10 within ~30)", &label),
+            |b| b.iter(|| cloud.radius_inlier_indices(black_box(&params)).unwrap()),
+        );
+        let (points, tree) = tree_of(&cloud);
+        let squared = (radius * radius) as f32;
+        group.bench_function(
+            BenchmarkId::new("reference: kiddo build and count within", &label),
+            |b| {
+                b.iter(|| {
+                    let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
+                    points
+                        .par_iter()
+                        .map(|p| {
+                            tree.query(p)
+                                .within::<SquaredEuclidean<f32>>(squared)
+                                .execute()
+                                .len()
+                                > 10
+                        })
+                        .collect::<Vec<bool>>()
+                })
+            },
+        );
+        let background = cloud.every_nth(3).unwrap();
+        group.bench_function(
+            BenchmarkId::new("indices_away_from (a third, 1 mm)", &label),
+            |b| b.iter(|| cloud.indices_away_from(black_box(&background), 1.0).unwrap()),
+        );
+        let (_, background_tree) = tree_of(&background);
+        group.bench_function(
+            BenchmarkId::new("reference: kiddo nearest of each", &label),
+            |b| {
+                b.iter(|| {
+                    points
+                        .par_iter()
+                        .map(|p| {
+                            background_tree
+                                .query(p)
+                                .nearest_one::<SquaredEuclidean<f32>>()
+                                .execute()
+                                .distance
+                                > 1.0
+                        })
+                        .collect::<Vec<bool>>()
+                })
+            },
+        );
+        let reference = vitreous::calculate_point_cloud_centroid(&cloud).unwrap();
+        group.bench_function(
+            BenchmarkId::new("principal_axis_within_radius (100 mm)", &label),
+            |b| {
+                b.iter(|| {
+                    cloud
+                        .principal_axis_within_radius(black_box(reference), 100.0)
+                        .unwrap()
+                })
+            },
+        );
+        group.bench_function(
+            BenchmarkId::new("reference: plain scan and covariance", &label),
+            |b| b.iter(|| plain_axis(black_box(&cloud), reference.coords, 100.0)),
+        );
+        drop(tree);
+    }
+    group.finish();
+}
+
+criterion_group!(benches, skills);
+criterion_main!(benches);

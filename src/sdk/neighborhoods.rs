@@ -1,0 +1,87 @@
+//! Skills on neighbourhoods under the SDK's names: radius outliers, cloud
+//! subtraction and the principal axis around a point.
+
+use nalgebra::Vector3;
+
+use crate::cloud::PointCloud;
+use crate::error::Result;
+use crate::outliers::RadiusOutlierRemoval;
+
+/// Drops the points with fewer than `num_points` *other* points within
+/// `neighborhood_radius` (inclusive). The point itself is not counted, as
+/// the SDK's docstring says; Open3D's `remove_radius_outlier` counts it (see
+/// [`RadiusOutlierRemoval::query_self`] for its convention). See
+/// [`PointCloud::radius_inlier_indices`].
+///
+/// # Errors
+/// `num_points` 0, `neighborhood_radius` not finite and positive, a
+/// non-finite position.
+///
+/// ```
+/// use vitreous::{filter_point_cloud_using_radius_outlier_removal, synthetic};
+///
+/// let scene = synthetic::tabletop_cans(10_000, 3);
+/// let kept = filter_point_cloud_using_radius_outlier_removal(&scene, 5, 10.0)?;
+/// assert!(kept.len() < scene.len() && kept.len() > scene.len() * 8 / 10);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn filter_point_cloud_using_radius_outlier_removal(
+    point_cloud: &PointCloud,
+    num_points: usize,
+    neighborhood_radius: f64,
+) -> Result<PointCloud> {
+    point_cloud.remove_radius_outliers(&RadiusOutlierRemoval::new(num_points, neighborhood_radius))
+}
+
+/// Removes every point of `point_cloud1` within `distance_threshold`
+/// (inclusive, by the f64 distance; the SDK does not say) of some point of
+/// `point_cloud2`, keeping the order and every attribute of `point_cloud1`.
+/// The SDK's default threshold is `2.0e-4`. See
+/// [`PointCloud::indices_away_from`].
+///
+/// # Errors
+/// `distance_threshold` not finite and positive; a non-finite position in
+/// either cloud.
+///
+/// ```
+/// use vitreous::{PointCloud, subtract_point_clouds};
+///
+/// let scene = PointCloud::from(vec![[0.0f32; 3], [1.0, 0.0, 0.0]]);
+/// let known = PointCloud::from(vec![[1.0f32, 0.0, 0.0]]);
+/// assert_eq!(subtract_point_clouds(&scene, &known, 2.0e-4)?.len(), 1);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn subtract_point_clouds(
+    point_cloud1: &PointCloud,
+    point_cloud2: &PointCloud,
+    distance_threshold: f64,
+) -> Result<PointCloud> {
+    point_cloud1.subtracted(point_cloud2, distance_threshold)
+}
+
+/// The unit direction of largest variance of the points within
+/// `neighborhood_radius` of `reference_point` (the SDK's defaults: `1` and
+/// the origin), its largest-magnitude component positive (the SDK states no
+/// sign). See [`PointCloud::principal_axis_within_radius`].
+///
+/// # Errors
+/// `neighborhood_radius` not finite and positive or holding fewer than 3
+/// points (saying how many); `reference_point` not finite; a non-finite
+/// position.
+///
+/// ```
+/// use vitreous::{estimate_principal_axis_within_radius, synthetic};
+///
+/// let scene = synthetic::tabletop_cans(20_000, 3);
+/// let centre = vitreous::calculate_point_cloud_centroid(&scene)?;
+/// let axis = estimate_principal_axis_within_radius(&scene, 100.0, centre.into())?;
+/// assert!((axis.norm() - 1.0).abs() < 1e-12);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn estimate_principal_axis_within_radius(
+    point_cloud: &PointCloud,
+    neighborhood_radius: f64,
+    reference_point: [f64; 3],
+) -> Result<Vector3<f64>> {
+    point_cloud.principal_axis_within_radius(reference_point, neighborhood_radius)
+}
