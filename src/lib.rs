@@ -126,6 +126,7 @@ pub mod io;
 mod kernel;
 mod neighbors;
 mod noise;
+mod normals;
 mod outliers;
 mod plane;
 mod sdk;
@@ -149,6 +150,7 @@ pub use hull::ConvexHull;
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
+pub use normals::{NormalEstimates, NormalEstimation, NormalOrientation};
 pub use outliers::{OutlierRemoval, RadiusOutlierRemoval};
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use sdk::{

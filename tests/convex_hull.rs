@@ -215,6 +215,35 @@ fn scans_hulls_are_valid_and_the_same_for_any_thread_count() {
 }
 
 #[test]
+fn large_clouds_set_aside_only_inner_points() {
+    // Above the size at which the points certainly inside a sample's hull
+    // are set aside before quickhull: the hull must still be exact, its
+    // vertices those of the brute-force maximisers.
+    let scenes = [
+        ("tabletop", vitreous::synthetic::tabletop_cans(120_000, 7)),
+        (
+            "far-away tabletop",
+            vitreous::synthetic::tabletop_cans(60_000, 8)
+                .transformed(
+                    &vitreous::AffineTransform::from_rows([
+                        [1.0, 0.0, 0.0, 4.0e4],
+                        [0.0, 1.0, 0.0, -2.5e4],
+                        [0.0, 0.0, 1.0, 1.0e4],
+                        [0.0, 0.0, 0.0, 1.0],
+                    ])
+                    .unwrap(),
+                )
+                .unwrap(),
+        ),
+    ];
+    for (name, cloud) in scenes {
+        let hull = with_threads(2, || cloud.convex_hull().unwrap());
+        assert_eq!(hull, with_threads(1, || cloud.convex_hull().unwrap()), "{name}");
+        assert_valid(&cloud, &hull);
+    }
+}
+
+#[test]
 fn degenerate_and_bad_clouds_are_errors() {
     let line: Vec<Point3<f32>> = (0..10)
         .map(|i| Point3::new(i as f32, 2.0 * i as f32, 0.5))

@@ -1,7 +1,9 @@
 //! The 3D convex hull of a cloud: [`ConvexHull`], built by quickhull on
 //! exact predicates (see `quickhull.rs` for why exact).
 
+mod inner_voxels;
 mod predicate;
+mod prefilter;
 mod quickhull;
 mod visibility;
 
@@ -11,6 +13,7 @@ use robust::{Coord3D, orient3d};
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::kernel::bounds::bounding_box;
+use crate::kernel::parallel;
 
 /// The convex hull of a cloud's positions: its vertices (a subset of the
 /// cloud, in f64, ascending by their index in the cloud) and its triangles,
@@ -198,29 +201,56 @@ impl PointCloud {
             });
         }
         bounding_box(self.positions())?;
-        let wide = crate::kernel::parallel::map_collect(self.positions(), |point| point.cast::<f64>());
-        ConvexHull::of(&wide)
+        ConvexHull::of(self.positions(), |point| point.cast::<f64>())
     }
 }
 
 impl ConvexHull {
-    /// The hull of finite f64 `points` (at most `u32::MAX`).
+    /// The hull of `points` (at most `u32::MAX`), each widened to f64 by
+    /// `wide`, which must give finite coordinates. The points certainly
+    /// inside are set aside first (see `prefilter.rs`).
     ///
     /// # Errors
-    /// [`Error::Degenerate`] when they span no volume.
-    pub(crate) fn of(points: &[Point3<f64>]) -> Result<Self> {
-        let triangles = quickhull::triangles(points).map_err(|reason| Error::Degenerate {
+    /// [`Error::Degenerate`] when they span no volume or are too many.
+    pub(crate) fn of<P, W>(points: &[P], wide: W) -> Result<Self>
+    where
+        P: Sync,
+        W: Fn(&P) -> Point3<f64> + Sync + Send,
+    {
+        let degenerate = |reason| Error::Degenerate {
             operation: "convex hull",
             reason,
-        })?;
-        Ok(ConvexHull::from_triangles(points, triangles))
+        };
+        if u32::try_from(points.len()).is_err() {
+            return Err(degenerate(format!(
+                "a convex hull takes at most {} points, got {}",
+                u32::MAX,
+                points.len()
+            )));
+        }
+        let candidates = prefilter::candidates(points, &wide);
+        let subset: Vec<Point3<f64>> = match &candidates {
+            Some(indices) => indices
+                .iter()
+                .map(|&index| wide(&points[index as usize]))
+                .collect(),
+            None => parallel::map_collect(points, &wide),
+        };
+        let mut triangles = quickhull::triangles(&subset).map_err(degenerate)?;
+        if let Some(indices) = &candidates {
+            for triangle in &mut triangles {
+                *triangle = triangle.map(|vertex| indices[vertex as usize]);
+            }
+        }
+        Ok(ConvexHull::from_triangles(
+            |index| wide(&points[index]),
+            triangles,
+        ))
     }
-}
 
-impl ConvexHull {
-    /// The hull of `positions` given its triangles over their indices: the
-    /// vertices renumbered in ascending order of their index.
-    fn from_triangles(positions: &[Point3<f64>], triangles: Vec<[u32; 3]>) -> Self {
+    /// The hull of the points `position(index)` given its triangles over
+    /// their indices: the vertices renumbered in ascending order of index.
+    fn from_triangles(position: impl Fn(usize) -> Point3<f64>, triangles: Vec<[u32; 3]>) -> Self {
         let mut indices: Vec<usize> = triangles.iter().flatten().map(|&i| i as usize).collect();
         indices.sort_unstable();
         indices.dedup();
@@ -230,7 +260,7 @@ impl ConvexHull {
                 .expect("every corner is a vertex") as u32
         };
         let triangles = triangles.iter().map(|triangle| triangle.map(renumber)).collect();
-        let vertices = indices.iter().map(|&i| positions[i]).collect();
+        let vertices = indices.iter().map(|&i| position(i)).collect();
         ConvexHull {
             indices,
             vertices,

@@ -21,13 +21,15 @@ use robust::{Coord3D, orient3d};
 /// Sixteen units of roundoff in f64: twice the error bound of the filter.
 const FILTER_BOUND: f64 = 16.0 * f64::EPSILON / 2.0;
 
-/// A face's plane, ready for side tests.
+/// A face's plane, ready for side tests. Laid out with what the filter
+/// reads first, so that most tests touch one or two cache lines.
 #[derive(Clone, Copy)]
+#[repr(C)]
 pub(crate) struct FacePlane {
-    corners: [Point3<f64>; 3],
     origin: Vector3<f64>,
     normal: Vector3<f64>,
     permanent: Vector3<f64>,
+    corners: [Point3<f64>; 3],
 }
 
 impl FacePlane {
@@ -70,6 +72,18 @@ impl FacePlane {
         };
         let [a, b, c] = self.corners.map(coord);
         -orient3d(a, b, c, coord(point))
+    }
+}
+
+impl FacePlane {
+    /// Whether `direction` from the plane's first corner points clearly to
+    /// the negative side: below it by a relative margin of `1e-9` of the
+    /// normal's size (the computed normal's own error included), far above
+    /// the rounding of the test. For planes through a cone's apex, whose
+    /// first corner is the apex.
+    pub(crate) fn clearly_below_apex(&self, direction: Vector3<f64>) -> bool {
+        let margin = 1e-9 * direction.norm() * (self.normal.norm() + self.permanent.norm());
+        self.normal.dot(&direction) < -margin
     }
 }
 

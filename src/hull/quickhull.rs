@@ -60,7 +60,8 @@ struct Visit {
 }
 
 /// The hull's triangles (outward, counter-clockwise), as indices into
-/// `positions`; `Err` with the reason when the points span no volume.
+/// `positions` (at most `u32::MAX` of them, which the caller checks);
+/// `Err` with the reason when the points span no volume.
 pub(crate) fn triangles(positions: &[Point3<f64>]) -> Result<Vec<[u32; 3]>, String> {
     let simplex = initial_simplex(positions)?;
     let mut hull = Hull::new(positions, simplex);
@@ -91,12 +92,6 @@ fn initial_simplex(positions: &[Point3<f64>]) -> Result<[u32; 4], String> {
     let count = positions.len();
     if count < 4 {
         return Err(format!("a convex hull needs 4 points, got {count}"));
-    }
-    if u32::try_from(count).is_err() {
-        return Err(format!(
-            "a convex hull takes at most {} points, got {count}",
-            u32::MAX
-        ));
     }
     let first = (0..count as u32)
         .min_by(|&i, &j| positions[i as usize].x.total_cmp(&positions[j as usize].x))

@@ -80,7 +80,7 @@ impl PointCloud {
         let mut flipped: Vec<Point3<f64>> = Vec::with_capacity(in_range.len() + 1);
         flipped.extend(in_range.iter().filter_map(|&i| flips[i].map(Point3::from)));
         flipped.push(Point3::origin());
-        match ConvexHull::of(&flipped) {
+        match ConvexHull::of(&flipped, |&point| point) {
             Ok(hull) => Ok(hull
                 .vertex_indices()
                 .iter()

@@ -15,7 +15,7 @@ use crate::error::{Error, Result};
 use crate::kernel::parallel;
 use crate::neighbors::centred::{Centred, centre};
 use crate::neighbors::grid::NeighborGrid;
-use crate::neighbors::lists::{Neighbor, NeighborLists, QuerySelf, TaskLists};
+use crate::neighbors::lists::Neighbor;
 use crate::neighbors::ranking::{Layer, Scratch, finish_radius, neighbor_of, push_keys, select_nearest};
 use crate::neighbors::scale::typical_kth_distance;
 use crate::neighbors::search::{inside_distance, squared_limit};
@@ -29,13 +29,10 @@ const CELL_NEIGHBORS: usize = 16;
 const CELLS_PER_DISTANCE: f64 = 2.0;
 
 /// The widest block a k-nearest query tries before the k-d tree.
-const MAX_BLOCK_RADIUS: u64 = 3;
+pub(super) const MAX_BLOCK_RADIUS: u64 = 3;
 
 /// Relative margin of the k-d tree's ball over its k-th distance.
 const TREE_MARGIN: f32 = 1e-5;
-
-/// Grid positions per parallel task of a batch query.
-const QUERIES_PER_TASK: usize = 4096;
 
 /// An exact neighbour search over a cloud, built once and queried many
 /// times: the k nearest of a point or of every point of the cloud, every
@@ -64,7 +61,7 @@ pub struct NeighborIndex<'a> {
     positions: &'a [Point3<f32>],
     /// The centroid the grid's coordinates are centred on.
     centroid: Vector3<f64>,
-    grid: NeighborGrid,
+    pub(super) grid: NeighborGrid,
     tree: OnceLock<NeighbourTree>,
 }
 
@@ -164,47 +161,6 @@ impl<'a> NeighborIndex<'a> {
         Ok(found)
     }
 
-    /// The `k` nearest neighbours of every point of the cloud, in input
-    /// order, each list nearest first (ties by index); `query_self` says
-    /// whether a point counts as its own neighbour.
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] naming `k` when it is 0 or more than the
-    /// points available (one fewer with [`QuerySelf::Excluded`]).
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, QuerySelf};
-    ///
-    /// let scene = vitreous::synthetic::tabletop_cans(5_000, 1);
-    /// let lists = NeighborIndex::new(&scene)?.k_nearest_of_each(8, QuerySelf::Excluded)?;
-    /// assert!(lists.of(10).iter().all(|n| n.index != 10));
-    /// assert!(lists.of(10).windows(2).all(|w| w[0].squared_distance <= w[1].squared_distance));
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    pub fn k_nearest_of_each(&self, k: usize, query_self: QuerySelf) -> Result<NeighborLists> {
-        let available = match query_self {
-            QuerySelf::Included => self.len(),
-            QuerySelf::Excluded => self.len() - 1,
-        };
-        self.check_k(k, available)?;
-        Ok(self.each_in_grid_order(|task| {
-            let mut scratch = Scratch::default();
-            let mut lists = TaskLists::default();
-            let mut found = Vec::with_capacity(k);
-            for position in task {
-                let query = self.grid_point(position);
-                let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
-                found.clear();
-                let own_cell = self.grid.cell_of(query);
-                if !self.k_nearest_in_blocks(query, own_cell, skip, k, &mut scratch, &mut found) {
-                    self.k_nearest_by_tree(query, skip, k, &mut scratch, &mut found);
-                }
-                lists.push(&found);
-            }
-            lists
-        }))
-    }
-
     /// Every point of the cloud within `radius` of `point` (inclusive),
     /// nearest first (ties by index).
     ///
@@ -266,71 +222,7 @@ impl<'a> NeighborIndex<'a> {
         Ok(chunks.into_iter().collect::<Result<Vec<_>>>()?.concat())
     }
 
-    /// Every point within `radius` (inclusive) of every point of the cloud,
-    /// in input order, each list nearest first (ties by index); with
-    /// `max_neighbors`, only the nearest that many of them (the hybrid
-    /// search). `query_self` says whether a point counts as its own
-    /// neighbour.
-    ///
-    /// # Errors
-    /// [`Error::InvalidParameter`] naming `radius` unless it is finite and
-    /// `> 0`, or `max_neighbors` when it is `Some(0)`.
-    ///
-    /// ```
-    /// use vitreous::{NeighborIndex, QuerySelf};
-    ///
-    /// let scene = vitreous::synthetic::tabletop_cans(5_000, 1);
-    /// let index = NeighborIndex::new(&scene)?;
-    /// let all = index.within_radius_of_each(10.0, None, QuerySelf::Included)?;
-    /// let hybrid = index.within_radius_of_each(10.0, Some(5), QuerySelf::Included)?;
-    /// assert_eq!(hybrid.of(7), &all.of(7)[..all.of(7).len().min(5)]);
-    /// # Ok::<(), vitreous::Error>(())
-    /// ```
-    pub fn within_radius_of_each(
-        &self,
-        radius: f64,
-        max_neighbors: Option<usize>,
-        query_self: QuerySelf,
-    ) -> Result<NeighborLists> {
-        crate::check::positive("radius", radius)?;
-        if max_neighbors == Some(0) {
-            return Err(Error::parameter("max_neighbors", "must be > 0, got 0"));
-        }
-        // A radius of many cells is searched on a coarser grid of whole
-        // cells, whose blocks span a few cells again.
-        let span = radius_span(&self.grid, radius);
-        let coarse = (span > MAX_BLOCK_RADIUS).then(|| self.grid.coarsened(span.div_ceil(2)));
-        let layer = match &coarse {
-            Some(coarse) => Layer {
-                grid: coarse,
-                through: Some(self.grid.ids()),
-            },
-            None => Layer::fine(&self.grid),
-        };
-        Ok(self.each_in_grid_order(|task| {
-            let mut scratch = Scratch::default();
-            let mut lists = TaskLists::default();
-            let mut found = Vec::new();
-            for position in task {
-                let query = self.grid_point(position);
-                let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
-                found.clear();
-                self.within_radius_of(
-                    layer,
-                    query,
-                    skip,
-                    radius,
-                    max_neighbors,
-                    &mut scratch,
-                    &mut found,
-                );
-                lists.push(&found);
-            }
-            lists
-        }))
-    }
-
-    fn check_k(&self, k: usize, available: usize) -> Result<()> {
+    pub(super) fn check_k(&self, k: usize, available: usize) -> Result<()> {
         if k == 0 || k > available {
             return Err(Error::parameter(
                 "k",
@@ -357,27 +249,15 @@ impl<'a> NeighborIndex<'a> {
     }
 
     /// The centred coordinates of the point at grid `position`.
-    fn grid_point(&self, position: usize) -> [f32; 3] {
+    pub(super) fn grid_point(&self, position: usize) -> [f32; 3] {
         self.grid.coordinates.each_ref().map(|axis| axis[position])
-    }
-
-    /// Runs `answer` over consecutive runs of grid positions in parallel (so
-    /// neighbouring queries share their cells in cache) and puts the lists
-    /// back in input order.
-    fn each_in_grid_order(
-        &self,
-        answer: impl Fn(std::ops::Range<usize>) -> TaskLists + Sync + Send,
-    ) -> NeighborLists {
-        let tasks = parallel::ranges(self.len(), QUERIES_PER_TASK);
-        let found = parallel::map_parts(tasks, |_, task| answer(task));
-        NeighborLists::in_input_order(self.grid.ids(), &found)
     }
 
     /// The `k` nearest of `query` (skipping the point `skip`) into `found`,
     /// from blocks of 1 cell up to [`MAX_BLOCK_RADIUS`] around
     /// `cell`; `false` when none of them settles it.
     #[allow(clippy::too_many_arguments)]
-    fn k_nearest_in_blocks(
+    pub(super) fn k_nearest_in_blocks(
         &self,
         query: [f32; 3],
         cell: [u64; 3],
@@ -422,7 +302,7 @@ impl<'a> NeighborIndex<'a> {
     /// The `k` nearest of `query` (skipping the point `skip`) from the k-d
     /// tree: its k-th distance, then every point within it, so that ties are
     /// broken by index as on the grid.
-    fn k_nearest_by_tree(
+    pub(super) fn k_nearest_by_tree(
         &self,
         query: [f32; 3],
         skip: Option<u32>,
@@ -485,7 +365,7 @@ impl<'a> NeighborIndex<'a> {
     /// `max` of them, nearest first, into `found`: from the block of cells of
     /// `layer` that holds the whole ball.
     #[allow(clippy::too_many_arguments)]
-    fn within_radius_of(
+    pub(super) fn within_radius_of(
         &self,
         layer: Layer<'_>,
         query: [f32; 3],
@@ -528,6 +408,6 @@ impl<'a> NeighborIndex<'a> {
 /// How many cells of `grid` around a query's own the block holding a
 /// ball of `radius` must reach: one more than the radius spans, with a
 /// margin far above the rounding of the cell assignment.
-fn radius_span(grid: &NeighborGrid, radius: f64) -> u64 {
+pub(super) fn radius_span(grid: &NeighborGrid, radius: f64) -> u64 {
     (radius / grid.cell_size * (1.0 + 1e-5)).min(f64::from(u32::MAX)) as u64 + 1
 }

@@ -26,6 +26,7 @@
 //! exact fixed point, so a point's answer does not depend on which path found
 //! it or on the thread count.
 
+pub(crate) mod batch;
 pub(crate) mod candidates;
 pub(crate) mod centred;
 pub(crate) mod grid;
