@@ -1,8 +1,8 @@
-//! Radius outlier removal, cloud subtraction and the principal axis within
-//! a radius at 100k and 1M points of the tabletop scene
-//! (`VITREOUS_BENCH_PLY=<file>` adds a real file), each beside a plain use
-//! of the kiddo k-d tree (or, for the axis, a plain serial scan) in the
-//! same run.
+//! Radius outlier removal, cloud subtraction, the principal axis within a
+//! radius and normal estimation at 100k and 1M points of the tabletop
+//! scene (`VITREOUS_BENCH_PLY=<file>` adds a real file), each beside a
+//! plain use of the kiddo k-d tree (or, for the axis, a plain serial scan)
+//! in the same run.
 //!
 //! `cargo bench --bench neighborhood_skills`
 
@@ -14,7 +14,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rayon::prelude::*;
-use vitreous::{PointCloud, RadiusOutlierRemoval};
+use vitreous::{NormalEstimation, PointCloud, RadiusOutlierRemoval};
 
 fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -37,6 +37,34 @@ fn plain_axis(cloud: &PointCloud, reference: Vector3<f64>, radius: f64) -> Vecto
     let eigen = SymmetricEigen::new(covariance);
     let top = eigen.eigenvalues.imax();
     eigen.eigenvectors.column(top).into_owned()
+}
+
+/// Normals the plain way: kiddo's 30 nearest of each point in parallel,
+/// then nalgebra's iterative eigen solver on the f64 covariance.
+fn plain_normals(points: &[[f32; 3]], tree: &ImmutableKdTree<f32, 3>) -> Vec<Vector3<f32>> {
+    points
+        .par_iter()
+        .map(|p| {
+            let near: Vec<Vector3<f64>> = tree
+                .query(p)
+                .nearest_n::<SquaredEuclidean<f32>>(std::num::NonZero::new(30).unwrap())
+                .execute()
+                .iter()
+                .map(|n| Vector3::from(points[n.item as usize]).cast::<f64>())
+                .collect();
+            let mean = near.iter().sum::<Vector3<f64>>() / near.len() as f64;
+            let covariance = near
+                .iter()
+                .map(|q| (q - mean) * (q - mean).transpose())
+                .sum::<Matrix3<f64>>();
+            let eigen = SymmetricEigen::new(covariance);
+            eigen
+                .eigenvectors
+                .column(eigen.eigenvalues.imin())
+                .into_owned()
+                .cast::<f32>()
+        })
+        .collect()
 }
 
 fn skills(c: &mut Criterion) {
@@ -108,6 +136,17 @@ fn skills(c: &mut Criterion) {
         group.bench_function(
             BenchmarkId::new("reference: plain scan and covariance", &label),
             |b| b.iter(|| plain_axis(black_box(&cloud), reference.coords, 100.0)),
+        );
+        group.bench_function(BenchmarkId::new("normal_estimates (30 nearest)", &label), |b| {
+            b.iter(|| {
+                cloud
+                    .normal_estimates(black_box(&NormalEstimation::new()))
+                    .unwrap()
+            })
+        });
+        group.bench_function(
+            BenchmarkId::new("reference: kiddo 30 nearest and nalgebra eigen", &label),
+            |b| b.iter(|| plain_normals(black_box(&points), &tree)),
         );
         drop(tree);
     }

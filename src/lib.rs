@@ -49,6 +49,7 @@
 //! | segmentation | [`segment_point_cloud_using_vector_proximity`] | [`PointCloud::filter_by_line_distance`], [`PointCloud::line_distance_indices`] with [`Line`] |
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
+//! | normals | (no SDK name: inside its feature and registration skills) | [`PointCloud::estimate_normals`], [`PointCloud::normal_estimates`] with [`NormalEstimation`] and [`NormalOrientation`] |
 //! | outliers | [`filter_point_cloud_using_radius_outlier_removal`] | [`PointCloud::remove_radius_outliers`], [`PointCloud::radius_inlier_indices`] with [`RadiusOutlierRemoval`] |
 //! | clouds | [`subtract_point_clouds`] | [`PointCloud::subtracted`], [`PointCloud::indices_away_from`] |
 //! | axes | [`estimate_principal_axis_within_radius`] | [`PointCloud::principal_axis_within_radius`] |

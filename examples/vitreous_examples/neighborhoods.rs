@@ -1,5 +1,5 @@
-//! Neighbourhood skills' entries: radius outliers, subtraction and the
-//! principal axis around a point.
+//! Neighbourhood skills' entries: radius outliers, subtraction, the
+//! principal axis around a point and normal estimation.
 
 use crate::{CANS, ENGINE, Entry, cloud_with_message, message_only};
 
@@ -41,6 +41,25 @@ pub const ENTRIES: &[Entry] = &[
                 "Principal axis within 100 mm of the centroid: [{:.4}, {:.4}, {:.4}]",
                 axis.x, axis.y, axis.z
             )))
+        },
+    },
+    Entry {
+        name: "estimate_normals",
+        sample: CANS,
+        run: |cloud| {
+            // No SDK name: the SDK estimates normals inside its FPFH and
+            // registration skills. 30 nearest within 15 mm, facing the
+            // sensor at the origin, as a depth camera's frame has it.
+            let estimation = vitreous::NormalEstimation::new().search_radius(Some(15.0));
+            let estimates = cloud.normal_estimates(&estimation)?;
+            let flat = estimates.curvatures().iter().filter(|&&c| c < 0.01).count();
+            let message = format!(
+                "Estimated {} normals ({} without a plane), {flat} on flat patches (curvature < 0.01)",
+                estimates.normals().len(),
+                estimates.undetermined()
+            );
+            let normals = estimates.into_normals();
+            Ok(cloud_with_message(message, cloud.clone().with_normals(normals)?))
         },
     },
 ];

@@ -6,9 +6,10 @@
 //! shifted by its mean eigenvalue, which keeps the cubic well conditioned;
 //! the eigenvector of the smallest is the longest cross product of two rows
 //! of `A - lambda I` (its rows span the plane the eigenvector is normal
-//! to). In f64 the direction is good to about `1e-16 / gap`, the gap being
-//! the distance between the two smallest eigenvalues relative to the
-//! largest, far inside what a surface normal needs.
+//! to), after the smallest eigenvalue is refined by Rayleigh quotients. In
+//! f64 the direction is good to about `1e-16 / gap`, the gap being the
+//! distance between the two smallest eigenvalues relative to the largest,
+//! far inside what a surface normal needs.
 
 use nalgebra::{Matrix3, Vector3};
 
@@ -35,28 +36,41 @@ pub(crate) fn smallest_eigenvector(matrix: &Matrix3<f64>) -> Option<(Vector3<f64
     let half_determinant = ((shifted / spread).determinant() / 2.0).clamp(-1.0, 1.0);
     let angle = half_determinant.acos() / 3.0;
     let largest = mean + 2.0 * spread * angle.cos();
-    let smallest = mean + 2.0 * spread * (angle + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    let mut smallest = mean + 2.0 * spread * (angle + 2.0 * std::f64::consts::FRAC_PI_3).cos();
+    // Near two equal smallest eigenvalues the arc cosine leaves the smallest
+    // off by about the square root of the roundoff; two Rayleigh quotients
+    // of its eigenvector bring it back to the roundoff (each squares the
+    // vector's error, the largest eigenvalue is good to second order).
+    for _ in 0..2 {
+        let Some(vector) = eigenvector_of(&scaled, smallest) else {
+            break;
+        };
+        smallest = vector.dot(&(scaled * vector));
+    }
     let middle = 3.0 * mean - largest - smallest;
     if middle - smallest <= MIN_GAP * largest.abs() {
         return None;
     }
-    let reduced = scaled - Matrix3::identity() * smallest;
+    let vector = eigenvector_of(&scaled, smallest)?;
+    let values = [smallest, middle, largest].map(|value| value * size);
+    Some((vector, values))
+}
+
+/// The unit eigenvector of `matrix` for its simple eigenvalue near `value`:
+/// the longest cross product of two rows of `matrix - value I`, or `None`
+/// when they are all zero (a repeated eigenvalue).
+fn eigenvector_of(matrix: &Matrix3<f64>, value: f64) -> Option<Vector3<f64>> {
+    let reduced = matrix - Matrix3::identity() * value;
     let rows = [0, 1, 2].map(|row| reduced.row(row).transpose());
-    let crosses = [
+    let longest = [
         rows[0].cross(&rows[1]),
         rows[0].cross(&rows[2]),
         rows[1].cross(&rows[2]),
-    ];
-    let longest = crosses
-        .iter()
-        .copied()
-        .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))?;
+    ]
+    .into_iter()
+    .max_by(|a, b| a.norm_squared().total_cmp(&b.norm_squared()))?;
     let length = longest.norm();
-    if length == 0.0 {
-        return None;
-    }
-    let values = [smallest, middle, largest].map(|value| value * size);
-    Some((longest / length, values))
+    (length > 0.0).then(|| longest / length)
 }
 
 #[cfg(test)]
@@ -83,7 +97,8 @@ mod tests {
             let (vector, found) = smallest_eigenvector(&matrix).expect("separated eigenvalues");
             let expected = reference.eigenvectors.column(order[0]).into_owned();
             prop_assert!((vector.norm() - 1.0).abs() < 1e-12);
-            prop_assert!(vector.dot(&expected).abs() > (1e-9f64 / gap).cos(), "{vector} vs {expected}");
+            let angle = vector.cross(&expected).norm().atan2(vector.dot(&expected).abs());
+            prop_assert!(angle <= 1e-12 / gap, "{vector} vs {expected}: {angle} rad");
             for (got, want) in found.iter().zip(ascending) {
                 prop_assert!((got - want).abs() <= 1e-9 * ascending[2]);
             }
@@ -95,6 +110,12 @@ mod tests {
         let line = Vector3::new(1.0, 2.0, 3.0);
         assert!(smallest_eigenvector(&(line * line.transpose())).is_none());
         assert!(smallest_eigenvector(&Matrix3::zeros()).is_none());
+        let along_x = Matrix3::from_diagonal(&Vector3::new(0.7, 0.0, 0.0));
+        assert!(
+            smallest_eigenvector(&along_x).is_none(),
+            "{:?}",
+            smallest_eigenvector(&along_x)
+        );
         assert!(smallest_eigenvector(&Matrix3::identity()).is_none());
     }
 
