@@ -220,10 +220,10 @@ fn large_clouds_set_aside_only_inner_points() {
     // are set aside before quickhull: the hull must still be exact, its
     // vertices those of the brute-force maximisers.
     let scenes = [
-        ("tabletop", vitreous::synthetic::tabletop_cans(120_000, 7)),
+        ("tabletop", vitreous::synthetic::tabletop_cans(300_000, 7)),
         (
             "far-away tabletop",
-            vitreous::synthetic::tabletop_cans(60_000, 8)
+            vitreous::synthetic::tabletop_cans(270_000, 8)
                 .transformed(
                     &vitreous::AffineTransform::from_rows([
                         [1.0, 0.0, 0.0, 4.0e4],

@@ -31,9 +31,10 @@ use super::predicate::FacePlane;
 use super::quickhull;
 use crate::kernel::parallel;
 
-/// Clouds smaller than this go to quickhull whole: sampling would cost more
-/// than it saves.
-const MIN_POINTS: usize = 1 << 15;
+/// Clouds smaller than this go to quickhull whole: the sample hull, its
+/// index and the boxes cost a few milliseconds, which quickhull alone
+/// spends on a cloud of about a hundred thousand points.
+const MIN_POINTS: usize = 1 << 18;
 
 /// One point in this many forms the sample.
 const SAMPLE_STRIDE: usize = 32;
