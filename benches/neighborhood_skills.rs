@@ -1,5 +1,5 @@
 //! Radius outlier removal, cloud subtraction, the principal axis within a
-//! radius and normal estimation at 100k and 1M points of the tabletop
+//! radius, normal estimation and DBSCAN at 100k and 1M points of the tabletop
 //! scene (`VITREOUS_BENCH_PLY=<file>` adds a real file), each beside a
 //! plain use of the kiddo k-d tree (or, for the axis, a plain serial scan)
 //! in the same run.
@@ -14,7 +14,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rayon::prelude::*;
-use vitreous::{NormalEstimation, PointCloud, RadiusOutlierRemoval};
+use vitreous::{Dbscan, NormalEstimation, PointCloud, RadiusOutlierRemoval};
 
 fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -147,6 +147,29 @@ fn skills(c: &mut Criterion) {
         group.bench_function(
             BenchmarkId::new("reference: kiddo 30 nearest and nalgebra eigen", &label),
             |b| b.iter(|| plain_normals(black_box(&points), &tree)),
+        );
+        let dbscan = Dbscan::new(radius, 10);
+        group.bench_function(BenchmarkId::new("dbscan_labels (~30 within, 10)", &label), |b| {
+            b.iter(|| cloud.dbscan_labels(black_box(&dbscan)).unwrap())
+        });
+        group.bench_function(
+            BenchmarkId::new(
+                "reference: kiddo within of every point (one of DBSCAN's passes)",
+                &label,
+            ),
+            |b| {
+                b.iter(|| {
+                    points
+                        .par_iter()
+                        .map(|p| {
+                            tree.query(p)
+                                .within::<SquaredEuclidean<f32>>(squared)
+                                .execute()
+                                .len()
+                        })
+                        .collect::<Vec<usize>>()
+                })
+            },
         );
         drop(tree);
     }

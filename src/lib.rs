@@ -49,6 +49,7 @@
 //! | segmentation | [`segment_point_cloud_using_vector_proximity`] | [`PointCloud::filter_by_line_distance`], [`PointCloud::line_distance_indices`] with [`Line`] |
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
+//! | clusters | [`cluster_point_cloud_using_dbscan`] | [`PointCloud::dbscan_labels`], [`PointCloud::dbscan_clusters`] with [`Dbscan`] |
 //! | normals | (no SDK name: inside its feature and registration skills) | [`PointCloud::estimate_normals`], [`PointCloud::normal_estimates`] with [`NormalEstimation`] and [`NormalOrientation`] |
 //! | outliers | [`filter_point_cloud_using_radius_outlier_removal`] | [`PointCloud::remove_radius_outliers`], [`PointCloud::radius_inlier_indices`] with [`RadiusOutlierRemoval`] |
 //! | clouds | [`subtract_point_clouds`] | [`PointCloud::subtracted`], [`PointCloud::indices_away_from`] |
@@ -121,6 +122,7 @@ mod boxes;
 mod camera;
 mod check;
 mod cloud;
+mod cluster;
 mod error;
 mod hull;
 pub mod io;
@@ -146,6 +148,7 @@ pub use view::rerun_log;
 pub use boxes::{Aabb, Obb, OrientedBoxFit, PrincipalAxesMethod};
 pub use camera::{DepthImage, ImageMask, PinholeIntrinsics};
 pub use cloud::{CloudParts, DroppedAttributes, Partition, PointCloud};
+pub use cluster::dbscan::Dbscan;
 pub use error::{Error, Result};
 pub use hull::ConvexHull;
 pub use neighbors::index::NeighborIndex;
@@ -157,8 +160,8 @@ pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
-    calculate_point_cloud_centroid, convert_depth_image_to_point_cloud, estimate_principal_axes,
-    estimate_principal_axis_within_radius, filter_point_cloud_using_bounding_box,
+    calculate_point_cloud_centroid, cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud,
+    estimate_principal_axes, estimate_principal_axis_within_radius, filter_point_cloud_using_bounding_box,
     filter_point_cloud_using_mask, filter_point_cloud_using_oriented_bounding_box,
     filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,

@@ -1,5 +1,5 @@
 //! Neighbourhood skills' entries: radius outliers, subtraction, the
-//! principal axis around a point and normal estimation.
+//! principal axis around a point, normal estimation and DBSCAN.
 
 use crate::{CANS, ENGINE, Entry, cloud_with_message, message_only};
 
@@ -60,6 +60,25 @@ pub const ENTRIES: &[Entry] = &[
             );
             let normals = estimates.into_normals();
             Ok(cloud_with_message(message, cloud.clone().with_normals(normals)?))
+        },
+    },
+    Entry {
+        name: "cluster_point_cloud_using_dbscan",
+        sample: ENGINE,
+        run: |cloud| {
+            // The floor first (a plane would join every part), then DBSCAN
+            // on what stands on it: 5 mm reach, 10 points for a core.
+            let parts = vitreous::filter_point_cloud_using_pass_through_filter(
+                cloud, -1000.0, 1000.0, -1000.0, 1000.0, 2.0, 1000.0,
+            )?;
+            let clusters = vitreous::cluster_point_cloud_using_dbscan(&parts, 5.0, 10)?;
+            let sizes: Vec<String> = clusters.iter().map(|c| c.len().to_string()).collect();
+            Ok(message_only(format!(
+                "{} clusters among {} points above the floor, sizes {}",
+                clusters.len(),
+                parts.len(),
+                sizes.join(", ")
+            )))
         },
     },
 ];

@@ -116,11 +116,32 @@ impl<'a> NeighborIndex<'a> {
         R: Copy + Default + Send,
         F: Fn(usize, &[Neighbor]) -> R + Sync + Send,
     {
+        self.map_each_where(neighborhood, query_self, |_| true, visit)
+    }
+
+    /// [`NeighborIndex::map_each`] for the points `wanted` holds, in input
+    /// order with `R::default()` for the others, whose search is skipped.
+    ///
+    /// # Errors
+    /// As [`NeighborIndex::map_each`].
+    pub(crate) fn map_each_where<R, W, F>(
+        &self,
+        neighborhood: Neighborhood,
+        query_self: QuerySelf,
+        wanted: W,
+        visit: F,
+    ) -> Result<Vec<R>>
+    where
+        R: Copy + Default + Send,
+        W: Fn(usize) -> bool + Sync + Send,
+        F: Fn(usize, &[Neighbor]) -> R + Sync + Send,
+    {
         let ids = self.grid.ids();
         let answers = self.in_grid_order(neighborhood, query_self, |task, search| {
             let mut values = Vec::with_capacity(task.len());
-            self.visit_task(task, search, query_self, |position, found| {
-                values.push(visit(ids[position] as usize, found));
+            let wanted_here = |position: usize| wanted(ids[position] as usize);
+            self.visit_task(task, search, query_self, wanted_here, |position, found| {
+                values.push(found.map_or_else(R::default, |found| visit(ids[position] as usize, found)));
             });
             values
         })?;
@@ -136,7 +157,15 @@ impl<'a> NeighborIndex<'a> {
     fn lists_of_each(&self, neighborhood: Neighborhood, query_self: QuerySelf) -> Result<NeighborLists> {
         let found = self.in_grid_order(neighborhood, query_self, |task, search| {
             let mut lists = TaskLists::default();
-            self.visit_task(task, search, query_self, |_, found| lists.push(found));
+            self.visit_task(
+                task,
+                search,
+                query_self,
+                |_| true,
+                |_, found| {
+                    lists.push(found.unwrap_or_default());
+                },
+            );
             lists
         })?;
         Ok(NeighborLists::in_input_order(self.grid.ids(), &found))
@@ -188,17 +217,23 @@ impl<'a> NeighborIndex<'a> {
         Ok(parallel::map_parts(tasks, |_, task| answer(task, &search)))
     }
 
-    /// `visit(position, neighbours)` for each grid position of `task`.
+    /// `visit(position, neighbours)` for each grid position of `task`, the
+    /// neighbours `None` where `wanted(position)` says no search is needed.
     fn visit_task(
         &self,
         task: Range<usize>,
         search: &Search<'_>,
         query_self: QuerySelf,
-        mut visit: impl FnMut(usize, &[Neighbor]),
+        wanted: impl Fn(usize) -> bool,
+        mut visit: impl FnMut(usize, Option<&[Neighbor]>),
     ) {
         let mut scratch = Scratch::default();
         let mut found = Vec::new();
         for position in task {
+            if !wanted(position) {
+                visit(position, None);
+                continue;
+            }
             let query = self.grid_point(position);
             let skip = (query_self == QuerySelf::Excluded).then(|| self.grid.ids()[position]);
             found.clear();
@@ -223,7 +258,7 @@ impl<'a> NeighborIndex<'a> {
                     &mut found,
                 ),
             }
-            visit(position, &found);
+            visit(position, Some(&found));
         }
     }
 }

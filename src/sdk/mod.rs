@@ -21,8 +21,8 @@ pub use geometry::{
     scale_point_cloud, segment_point_cloud_using_color, segment_point_cloud_using_vector_proximity,
 };
 pub use neighborhoods::{
-    estimate_principal_axis_within_radius, filter_point_cloud_using_radius_outlier_removal,
-    subtract_point_clouds,
+    cluster_point_cloud_using_dbscan, estimate_principal_axis_within_radius,
+    filter_point_cloud_using_radius_outlier_removal, subtract_point_clouds,
 };
 pub use oriented::{
     calculate_oriented_bounding_box, estimate_principal_axes, filter_point_cloud_using_oriented_bounding_box,

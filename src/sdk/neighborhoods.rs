@@ -1,9 +1,10 @@
 //! Skills on neighbourhoods under the SDK's names: radius outliers, cloud
-//! subtraction and the principal axis around a point.
+//! subtraction, the principal axis around a point and DBSCAN clusters.
 
 use nalgebra::Vector3;
 
 use crate::cloud::PointCloud;
+use crate::cluster::dbscan::Dbscan;
 use crate::error::Result;
 use crate::outliers::RadiusOutlierRemoval;
 
@@ -84,4 +85,37 @@ pub fn estimate_principal_axis_within_radius(
     reference_point: [f64; 3],
 ) -> Result<Vector3<f64>> {
     point_cloud.principal_axis_within_radius(reference_point, neighborhood_radius)
+}
+
+/// The DBSCAN clusters of `point_cloud`, one cloud each (attributes kept,
+/// noise dropped), numbered as [`PointCloud::dbscan_labels`] numbers them;
+/// a point is core with at least `min_points` points within `max_distance`,
+/// itself included. When every point is noise the SDK returns the whole
+/// input as its one cluster, and so does this function;
+/// [`PointCloud::dbscan_clusters`] returns no clusters then. SDK defaults:
+/// `max_distance = 0.5`, `min_points = 10`.
+///
+/// # Errors
+/// `max_distance` not finite and positive, `min_points` 0, an empty cloud,
+/// a non-finite position.
+///
+/// ```
+/// use vitreous::{PointCloud, cluster_point_cloud_using_dbscan};
+///
+/// let sparse = PointCloud::from(vec![[0.0f32; 3], [5.0, 0.0, 0.0], [10.0, 0.0, 0.0]]);
+/// let clusters = cluster_point_cloud_using_dbscan(&sparse, 0.5, 2)?;
+/// assert_eq!(clusters.len(), 1);
+/// assert_eq!(clusters[0].len(), 3, "all noise: the input, whole");
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn cluster_point_cloud_using_dbscan(
+    point_cloud: &PointCloud,
+    max_distance: f64,
+    min_points: usize,
+) -> Result<Vec<PointCloud>> {
+    let clusters = point_cloud.dbscan_clusters(&Dbscan::new(max_distance, min_points))?;
+    if clusters.is_empty() {
+        return Ok(vec![point_cloud.clone()]);
+    }
+    Ok(clusters)
 }

@@ -1,0 +1,4 @@
+//! Clustering: [`dbscan::Dbscan`] (density-based clusters on the neighbour
+//! index).
+
+pub(crate) mod dbscan;
