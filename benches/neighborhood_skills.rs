@@ -22,6 +22,17 @@ fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     (points, tree)
 }
 
+/// nalgebra's eigen decomposition of the covariance of `points` about
+/// their mean, in f64.
+fn plain_eigen(points: &[Vector3<f64>]) -> SymmetricEigen<f64, nalgebra::U3> {
+    let mean = points.iter().sum::<Vector3<f64>>() / points.len() as f64;
+    let covariance = points
+        .iter()
+        .map(|p| (p - mean) * (p - mean).transpose())
+        .sum::<Matrix3<f64>>();
+    SymmetricEigen::new(covariance)
+}
+
 fn plain_axis(cloud: &PointCloud, reference: Vector3<f64>, radius: f64) -> Vector3<f64> {
     let near: Vec<Vector3<f64>> = cloud
         .positions()
@@ -29,12 +40,7 @@ fn plain_axis(cloud: &PointCloud, reference: Vector3<f64>, radius: f64) -> Vecto
         .map(|p| p.coords.cast::<f64>())
         .filter(|p| (p - reference).norm_squared() <= radius * radius)
         .collect();
-    let mean = near.iter().sum::<Vector3<f64>>() / near.len() as f64;
-    let covariance = near
-        .iter()
-        .map(|p| (p - mean) * (p - mean).transpose())
-        .sum::<Matrix3<f64>>();
-    let eigen = SymmetricEigen::new(covariance);
+    let eigen = plain_eigen(&near);
     let top = eigen.eigenvalues.imax();
     eigen.eigenvectors.column(top).into_owned()
 }
@@ -52,12 +58,7 @@ fn plain_normals(points: &[[f32; 3]], tree: &ImmutableKdTree<f32, 3>) -> Vec<Vec
                 .iter()
                 .map(|n| Vector3::from(points[n.item as usize]).cast::<f64>())
                 .collect();
-            let mean = near.iter().sum::<Vector3<f64>>() / near.len() as f64;
-            let covariance = near
-                .iter()
-                .map(|q| (q - mean) * (q - mean).transpose())
-                .sum::<Matrix3<f64>>();
-            let eigen = SymmetricEigen::new(covariance);
+            let eigen = plain_eigen(&near);
             eigen
                 .eigenvectors
                 .column(eigen.eigenvalues.imin())

@@ -20,13 +20,7 @@ fn sklearn_dbscan(cloud: &PointCloud, eps: f64, min_samples: usize) -> Vec<[i32;
     let dir = tempfile::tempdir().unwrap();
     let points = dir.path().join("points.f32");
     let answers = dir.path().join("answers.i32");
-    let bytes: Vec<u8> = cloud
-        .positions()
-        .iter()
-        .flat_map(|p| [p.x, p.y, p.z])
-        .flat_map(f32::to_le_bytes)
-        .collect();
-    std::fs::write(&points, bytes).unwrap();
+    common::write_positions_f32(cloud, &points);
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/sklearn_dbscan.py");
     let output = Command::new("python3")
         .args([script.as_ref(), points.as_os_str()])

@@ -18,13 +18,7 @@ fn scipy_means(cloud: &PointCloud, k: usize, ratio: f64) -> (Vec<f64>, f64) {
     let dir = tempfile::tempdir().unwrap();
     let points = dir.path().join("points.f32");
     let means = dir.path().join("means.f64");
-    let bytes: Vec<u8> = cloud
-        .positions()
-        .iter()
-        .flat_map(|p| [p.x, p.y, p.z])
-        .flat_map(f32::to_le_bytes)
-        .collect();
-    std::fs::write(&points, bytes).unwrap();
+    common::write_positions_f32(cloud, &points);
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/scipy_outliers.py");
     let output = Command::new("python3")
         .arg(script)

@@ -119,3 +119,15 @@ pub fn cloud_bytes(cloud: &PointCloud) -> Vec<u32> {
     }
     bits
 }
+
+/// Writes the positions of `cloud` to `path` as little-endian f32 triples,
+/// the input of the Python reference scripts.
+pub fn write_positions_f32(cloud: &PointCloud, path: &std::path::Path) {
+    let bytes: Vec<u8> = cloud
+        .positions()
+        .iter()
+        .flat_map(|p| [p.x, p.y, p.z])
+        .flat_map(f32::to_le_bytes)
+        .collect();
+    std::fs::write(path, bytes).unwrap();
+}
