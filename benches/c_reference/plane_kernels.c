@@ -1,5 +1,5 @@
 /* Plain C reference kernels for the plane benches, measured beside vitreous
- * in the same session (see run.sh): projection into a freshly allocated
+ * in the same run (see run.sh): projection into a freshly allocated
  * buffer, and the proximity filter (keep |n.p + d| <= 4) by branch-free
  * compaction, both in f64 from f32 input, on two OpenMP threads.
  *

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The C reference kernels beside vitreous's plane benches, in one session:
+# The C reference kernels beside vitreous's plane benches, in one run:
 # builds them with gcc -O3 (baseline and -march=native), runs them on the
 # benches' own 1M-point scene, then runs the matching criterion benches.
 #
