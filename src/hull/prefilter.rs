@@ -22,7 +22,8 @@
 //! point's direction once it is [`NEAR`] from the centre; nearer points,
 //! whose direction cannot be trusted, are tested exactly against every cone
 //! of their cell instead. A cell that lies wholly inside one cone lists
-//! only that cone.
+//! only that cone. Before any of that, a coarse grid of boxes wholly inside
+//! the sample hull (`inner_voxels.rs`) settles most points with one lookup.
 
 use nalgebra::{Point3, Vector3};
 
@@ -292,9 +293,11 @@ fn bin(t: f64) -> usize {
     (((t + 1.0) * 0.5 * CELLS as f64).max(0.0) as usize).min(CELLS - 1)
 }
 
-/// The cell of the cube map that `direction` falls in: as [`face_of`] and
-/// [`on_face`] with [`bin`], written out without indexing by axis and with
-/// one division, since every point of the cloud goes through it.
+/// The cell of the cube map that `direction` falls in: the face its
+/// largest component points through (the first axis on ties), and its
+/// position there as [`on_face`] and [`bin`] give it, written out without
+/// indexing by axis and with one division, since every point of the cloud
+/// goes through it.
 fn cell_of(direction: Vector3<f64>) -> usize {
     let size = direction.abs();
     let (axis, depth, u, v) = if size.x >= size.y && size.x >= size.z {
