@@ -22,6 +22,20 @@ fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     (points, tree)
 }
 
+/// How many points lie within the squared radius `squared` of each point,
+/// by kiddo's `within` in parallel.
+fn kiddo_within_counts(points: &[[f32; 3]], tree: &ImmutableKdTree<f32, 3>, squared: f32) -> Vec<usize> {
+    points
+        .par_iter()
+        .map(|p| {
+            tree.query(p)
+                .within::<SquaredEuclidean<f32>>(squared)
+                .execute()
+                .len()
+        })
+        .collect()
+}
+
 /// nalgebra's eigen decomposition of the covariance of `points` about
 /// their mean, in f64.
 fn plain_eigen(points: &[Vector3<f64>]) -> SymmetricEigen<f64, nalgebra::U3> {
@@ -86,15 +100,9 @@ fn skills(c: &mut Criterion) {
             |b| {
                 b.iter(|| {
                     let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
-                    points
-                        .par_iter()
-                        .map(|p| {
-                            tree.query(p)
-                                .within::<SquaredEuclidean<f32>>(squared)
-                                .execute()
-                                .len()
-                                > 10
-                        })
+                    kiddo_within_counts(&points, &tree, squared)
+                        .into_iter()
+                        .map(|count| count > 10)
                         .collect::<Vec<bool>>()
                 })
             },
@@ -158,19 +166,7 @@ fn skills(c: &mut Criterion) {
                 "reference: kiddo within of every point (one of DBSCAN's passes)",
                 &label,
             ),
-            |b| {
-                b.iter(|| {
-                    points
-                        .par_iter()
-                        .map(|p| {
-                            tree.query(p)
-                                .within::<SquaredEuclidean<f32>>(squared)
-                                .execute()
-                                .len()
-                        })
-                        .collect::<Vec<usize>>()
-                })
-            },
+            |b| b.iter(|| kiddo_within_counts(&points, &tree, squared)),
         );
         drop(tree);
     }

@@ -8,7 +8,6 @@
 //! CI this test must run; elsewhere it skips when Python or it is missing.
 
 use std::collections::HashMap;
-use std::process::Command;
 
 mod common;
 
@@ -21,17 +20,15 @@ fn sklearn_dbscan(cloud: &PointCloud, eps: f64, min_samples: usize) -> Vec<[i32;
     let points = dir.path().join("points.f32");
     let answers = dir.path().join("answers.i32");
     common::write_positions_f32(cloud, &points);
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/sklearn_dbscan.py");
-    let output = Command::new("python3")
-        .args([script.as_ref(), points.as_os_str()])
-        .args([eps.to_string(), min_samples.to_string()])
-        .arg(&answers)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    let (eps, min_samples) = (eps.to_string(), min_samples.to_string());
+    common::run_python_script(
+        "sklearn_dbscan.py",
+        &[
+            points.as_os_str(),
+            eps.as_ref(),
+            min_samples.as_ref(),
+            answers.as_os_str(),
+        ],
     );
     std::fs::read(&answers)
         .unwrap()

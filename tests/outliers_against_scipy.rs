@@ -3,8 +3,6 @@
 //! `.ci/run` installs scipy, so under CI this test must run; elsewhere it
 //! skips with a message when Python or scipy is missing.
 
-use std::process::Command;
-
 mod common;
 
 use vitreous::{OutlierRemoval, Partition, PointCloud};
@@ -19,21 +17,12 @@ fn scipy_means(cloud: &PointCloud, k: usize, ratio: f64) -> (Vec<f64>, f64) {
     let points = dir.path().join("points.f32");
     let means = dir.path().join("means.f64");
     common::write_positions_f32(cloud, &points);
-    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/scripts/scipy_outliers.py");
-    let output = Command::new("python3")
-        .arg(script)
-        .arg(&points)
-        .arg(k.to_string())
-        .arg(ratio.to_string())
-        .arg(&means)
-        .output()
-        .unwrap();
-    assert!(
-        output.status.success(),
-        "{}",
-        String::from_utf8_lossy(&output.stderr)
+    let (k, ratio) = (k.to_string(), ratio.to_string());
+    let printed = common::run_python_script(
+        "scipy_outliers.py",
+        &[points.as_os_str(), k.as_ref(), ratio.as_ref(), means.as_os_str()],
     );
-    let limit: f64 = String::from_utf8(output.stdout).unwrap().trim().parse().unwrap();
+    let limit: f64 = printed.trim().parse().unwrap();
     let means = std::fs::read(&means)
         .unwrap()
         .chunks_exact(8)

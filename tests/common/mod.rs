@@ -131,3 +131,22 @@ pub fn write_positions_f32(cloud: &PointCloud, path: &std::path::Path) {
         .collect();
     std::fs::write(path, bytes).unwrap();
 }
+
+/// Runs `tests/scripts/<script>` with `args` under `python3`, failing the
+/// test with its error output unless it succeeds; its standard output.
+pub fn run_python_script(script: &str, args: &[&std::ffi::OsStr]) -> String {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scripts")
+        .join(script);
+    let output = std::process::Command::new("python3")
+        .arg(path)
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8(output.stdout).unwrap()
+}
