@@ -124,6 +124,7 @@ mod check;
 mod cloud;
 mod cluster;
 mod error;
+mod features;
 mod hull;
 pub mod io;
 mod kernel;
@@ -150,6 +151,8 @@ pub use camera::{DepthImage, ImageMask, PinholeIntrinsics};
 pub use cloud::{CloudParts, DroppedAttributes, Partition, PointCloud};
 pub use cluster::dbscan::Dbscan;
 pub use error::{Error, Result};
+pub use features::descriptors::Descriptors;
+pub use features::fpfh::Fpfh;
 pub use hull::ConvexHull;
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
@@ -161,9 +164,9 @@ pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
     calculate_point_cloud_centroid, cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud,
-    estimate_principal_axes, estimate_principal_axis_within_radius, filter_point_cloud_using_bounding_box,
-    filter_point_cloud_using_mask, filter_point_cloud_using_oriented_bounding_box,
-    filter_point_cloud_using_pass_through_filter,
+    estimate_principal_axes, estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
+    filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
+    filter_point_cloud_using_oriented_bounding_box, filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 mod camera;
+mod features;
 mod geometry;
 mod neighborhoods;
 mod plane;
@@ -123,6 +124,7 @@ fn entries() -> impl Iterator<Item = &'static Entry> {
         .chain(geometry::ENTRIES)
         .chain(camera::ENTRIES)
         .chain(neighborhoods::ENTRIES)
+        .chain(features::ENTRIES)
 }
 
 fn list_entries(unknown: &str) {

@@ -248,15 +248,22 @@ impl<'a> NeighborIndex<'a> {
                     layer,
                     radius,
                     max_neighbors,
-                } => self.within_radius_of(
-                    layer,
-                    query,
-                    skip,
-                    radius,
-                    max_neighbors,
-                    &mut scratch,
-                    &mut found,
-                ),
+                } => {
+                    let settled = max_neighbors.is_some_and(|max| {
+                        self.hybrid_in_blocks(query, skip, radius, max, &mut scratch, &mut found)
+                    });
+                    if !settled {
+                        self.within_radius_of(
+                            layer,
+                            query,
+                            skip,
+                            radius,
+                            max_neighbors,
+                            &mut scratch,
+                            &mut found,
+                        );
+                    }
+                }
             }
             visit(position, Some(&found));
         }

@@ -75,24 +75,26 @@ pub(crate) fn neighbor_of(key: u64) -> Neighbor {
     }
 }
 
-/// Reusable buffers of one task, and the runs of the last block gathered:
-/// queries in grid order come cell by cell, so most reuse their cell's.
+/// Reusable buffers of one task, and the runs of the last block gathered
+/// (known by its grid's address, cell and radius): queries in grid order
+/// come cell by cell, so most reuse their cell's.
 #[derive(Default)]
 pub(crate) struct Scratch {
     pub(crate) keys: Vec<u64>,
     cursors: Vec<Option<usize>>,
     pub(crate) runs: Vec<std::ops::Range<usize>>,
-    runs_of: Option<([u64; 3], u64)>,
+    runs_of: Option<(usize, [u64; 3], u64)>,
 }
 
 impl Scratch {
     /// The runs of grid positions of the block within `radius` cells of
     /// `cell`, into `self.runs` (kept when they are that block's already).
     pub(crate) fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {
-        if self.runs_of == Some((cell, radius)) {
+        let block = (std::ptr::from_ref(grid) as usize, cell, radius);
+        if self.runs_of == Some(block) {
             return;
         }
-        self.runs_of = Some((cell, radius));
+        self.runs_of = Some(block);
         // A block wider than the grid holds all of it: no wider one is needed
         // (a cloud of one repeated point has cells far smaller than any radius).
         let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));

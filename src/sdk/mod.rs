@@ -4,6 +4,7 @@
 //! operation.
 
 mod camera;
+mod features;
 mod geometry;
 mod neighborhoods;
 mod oriented;
@@ -14,6 +15,7 @@ pub use camera::{
     convert_depth_image_to_point_cloud, filter_point_cloud_using_mask,
     filter_point_cloud_using_viewpoint_visibility,
 };
+pub use features::extract_point_cloud_features_using_fpfh;
 pub use geometry::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,

@@ -1,0 +1,136 @@
+//! FPFH descriptors at 100k and 1M points of the tabletop scene (normals
+//! estimated once beforehand, so both sides reuse them;
+//! `VITREOUS_BENCH_PLY=<file>` adds a real file), beside a plain FPFH in
+//! the same run: kiddo's hybrid search of every point, twice, and the pair
+//! features written out directly.
+//!
+//! `cargo bench --bench features`
+
+use std::f64::consts::PI;
+use std::hint::black_box;
+
+mod common;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nalgebra::Vector3;
+use rayon::prelude::*;
+use vitreous::{Fpfh, NormalEstimation, PointCloud};
+
+/// Every point's other neighbours within the squared radius, `max` at most,
+/// nearest first, by kiddo.
+fn kiddo_hybrid(
+    points: &[[f32; 3]],
+    tree: &ImmutableKdTree<f32, 3>,
+    squared: f32,
+    max: usize,
+) -> Vec<Vec<(usize, f64)>> {
+    let wanted = std::num::NonZero::new(max + 1).unwrap();
+    points
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            tree.query(p)
+                .nearest_n::<SquaredEuclidean<f32>>(wanted)
+                .within::<SquaredEuclidean<f32>>(squared)
+                .execute()
+                .into_iter()
+                .filter(|n| n.item as usize != i)
+                .take(max)
+                .map(|n| (n.item as usize, f64::from(n.distance)))
+                .collect()
+        })
+        .collect()
+}
+
+/// The angle features of a pair, as Open3D computes them.
+fn plain_pair(p1: Vector3<f64>, n1: Vector3<f64>, p2: Vector3<f64>, n2: Vector3<f64>) -> [f64; 3] {
+    let d = p2 - p1;
+    let norm = d.norm();
+    let (c1, c2) = (n1.dot(&d) / norm, n2.dot(&d) / norm);
+    let (u, t, d, phi) = if c1.abs().acos() > c2.abs().acos() {
+        (n2, n1, -d, -c2)
+    } else {
+        (n1, n2, d, c1)
+    };
+    let v = d.cross(&u);
+    if norm == 0.0 || v.norm() == 0.0 {
+        return [0.0; 3];
+    }
+    let v = v.normalize();
+    [u.cross(&v).dot(&t).atan2(u.dot(&t)), v.dot(&t), phi]
+}
+
+fn plain_fpfh(cloud: &PointCloud, radius: f64, max_nn: usize) -> Vec<[f64; 33]> {
+    let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
+    let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
+    let at = |i: usize| Vector3::from(points[i]).cast::<f64>();
+    let normal = |i: usize| cloud.normals().unwrap()[i].cast::<f64>();
+    let squared = (radius * radius) as f32;
+    let bin =
+        |value: f64, low: f64, width: f64| ((11.0 * (value - low) / width).floor()).clamp(0.0, 10.0) as usize;
+    let spfh: Vec<[f64; 33]> = kiddo_hybrid(&points, &tree, squared, max_nn - 1)
+        .par_iter()
+        .enumerate()
+        .map(|(i, near)| {
+            let mut h = [0.0; 33];
+            for &(j, _) in near {
+                let [theta, alpha, phi] = plain_pair(at(i), normal(i), at(j), normal(j));
+                let increment = 100.0 / near.len() as f64;
+                h[bin(theta, -PI, 2.0 * PI)] += increment;
+                h[11 + bin(alpha, -1.0, 2.0)] += increment;
+                h[22 + bin(phi, -1.0, 2.0)] += increment;
+            }
+            h
+        })
+        .collect();
+    kiddo_hybrid(&points, &tree, squared, max_nn - 1)
+        .par_iter()
+        .enumerate()
+        .map(|(i, near)| {
+            let mut h = [0.0; 33];
+            let mut sums = [0.0; 3];
+            for &(j, d2) in near.iter().filter(|(_, d2)| *d2 > 0.0) {
+                for bin in 0..33 {
+                    h[bin] += spfh[j][bin] / d2;
+                    sums[bin / 11] += spfh[j][bin] / d2;
+                }
+            }
+            for bin in 0..33 {
+                let scale = if sums[bin / 11] == 0.0 {
+                    0.0
+                } else {
+                    100.0 / sums[bin / 11]
+                };
+                h[bin] = h[bin] * scale + spfh[i][bin];
+            }
+            h
+        })
+        .collect()
+}
+
+fn features(c: &mut Criterion) {
+    let mut group = c.benchmark_group("features");
+    group.sample_size(10);
+    for (label, cloud) in common::clouds(&[100_000, 1_000_000], 2, true) {
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        let cloud = cloud
+            .estimate_normals(&NormalEstimation::new().max_neighbors(20))
+            .unwrap();
+        // About 60 points within the radius, 30 kept: the hybrid cut at work.
+        let radius = common::radius_for(&cloud, 60);
+        let fpfh = Fpfh::new().feature_radius(radius).feature_max_neighbors(30);
+        group.bench_function(
+            BenchmarkId::new("fpfh_features (30 of ~60 within)", &label),
+            |b| b.iter(|| cloud.fpfh_features(black_box(&fpfh)).unwrap()),
+        );
+        group.bench_function(
+            BenchmarkId::new("reference: kiddo hybrid search and plain FPFH", &label),
+            |b| b.iter(|| plain_fpfh(black_box(&cloud), radius, 30)),
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, features);
+criterion_main!(benches);
