@@ -2,7 +2,9 @@
 //! estimated once beforehand, so both sides reuse them;
 //! `VITREOUS_BENCH_PLY=<file>` adds a real file), beside a plain FPFH in
 //! the same run: kiddo's hybrid search of every point, twice, and the pair
-//! features written out directly.
+//! features written out directly. Then, at 100k, the mutual matching of
+//! those descriptors with a moved copy's, beside kiddo's 33-dimensional
+//! tree asked the same nearest descriptors both ways.
 //!
 //! `cargo bench --bench features`
 
@@ -15,7 +17,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use vitreous::{Fpfh, NormalEstimation, PointCloud};
+use vitreous::{Descriptors, FeatureMatching, Fpfh, NormalEstimation, PointCloud};
 
 /// Every point's other neighbours within the squared radius, `max` at most,
 /// nearest first, by kiddo.
@@ -109,6 +111,30 @@ fn plain_fpfh(cloud: &PointCloud, radius: f64, max_nn: usize) -> Vec<[f64; 33]> 
         .collect()
 }
 
+/// The mutual nearest descriptors by kiddo's tree in 33 dimensions.
+fn kiddo_mutual(source: &Descriptors, target: &Descriptors) -> usize {
+    let rows = |d: &Descriptors| -> Vec<[f32; 33]> { d.rows().map(|r| r.try_into().unwrap()).collect() };
+    let (source, target) = (rows(source), rows(target));
+    let nearest = |from: &[[f32; 33]], to: &[[f32; 33]]| -> Vec<u32> {
+        let tree: ImmutableKdTree<f32, 33> = ImmutableKdTree::new_from_slice(to).unwrap();
+        from.par_iter()
+            .map(|row| {
+                tree.query(row)
+                    .nearest_one::<SquaredEuclidean<f32>>()
+                    .execute()
+                    .item
+            })
+            .collect()
+    };
+    let forward = nearest(&source, &target);
+    let backward = nearest(&target, &source);
+    forward
+        .iter()
+        .enumerate()
+        .filter(|&(i, &j)| backward[j as usize] as usize == i)
+        .count()
+}
+
 fn features(c: &mut Criterion) {
     let mut group = c.benchmark_group("features");
     group.sample_size(10);
@@ -127,6 +153,29 @@ fn features(c: &mut Criterion) {
         group.bench_function(
             BenchmarkId::new("reference: kiddo hybrid search and plain FPFH", &label),
             |b| b.iter(|| plain_fpfh(black_box(&cloud), radius, 30)),
+        );
+        // Matching a million descriptors in 33 dimensions takes tens of
+        // seconds a run on both sides; registration matches downsampled
+        // clouds, so the matching is measured at 100k.
+        if cloud.len() > 100_000 {
+            continue;
+        }
+        let source = cloud.fpfh_features(&fpfh).unwrap();
+        let turned = nalgebra::Rotation3::from_euler_angles(0.1f32, 0.2, 0.3);
+        let moved = PointCloud::from_parts(
+            cloud.positions().iter().map(|p| turned * p).collect(),
+            Some(cloud.normals().unwrap().iter().map(|n| turned * n).collect()),
+            None,
+        )
+        .unwrap();
+        let target = moved.fpfh_features(&fpfh).unwrap();
+        let matching = FeatureMatching::new().max_correspondences(usize::MAX);
+        group.bench_function(BenchmarkId::new("matches (mutual, 33 dimensions)", &label), |b| {
+            b.iter(|| matching.matches(black_box(&source), &target, None).unwrap())
+        });
+        group.bench_function(
+            BenchmarkId::new("reference: kiddo 33-dimensional tree both ways", &label),
+            |b| b.iter(|| kiddo_mutual(black_box(&source), &target)),
         );
     }
     group.finish();

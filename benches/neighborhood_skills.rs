@@ -1,5 +1,6 @@
 //! Radius outlier removal, cloud subtraction, the principal axis within a
-//! radius, normal estimation and DBSCAN at 100k and 1M points of the tabletop
+//! radius, normal estimation, DBSCAN and the density-jump split at 100k and
+//! 1M points of the tabletop
 //! scene (`VITREOUS_BENCH_PLY=<file>` adds a real file), each beside a
 //! plain use of the kiddo k-d tree (or, for the axis, a plain serial scan)
 //! in the same run.
@@ -14,7 +15,7 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 use rayon::prelude::*;
-use vitreous::{Dbscan, NormalEstimation, PointCloud, RadiusOutlierRemoval};
+use vitreous::{Dbscan, DensityJump, NormalEstimation, PointCloud, RadiusOutlierRemoval};
 
 fn tree_of(cloud: &PointCloud) -> (Vec<[f32; 3]>, ImmutableKdTree<f32, 3>) {
     let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
@@ -32,6 +33,28 @@ fn kiddo_within_counts(points: &[[f32; 3]], tree: &ImmutableKdTree<f32, 3>, squa
                 .within::<SquaredEuclidean<f32>>(squared)
                 .execute()
                 .len()
+        })
+        .collect()
+}
+
+/// The squared distance to the farthest of each point's `k` nearest within
+/// the squared radius `squared`, by kiddo in parallel.
+fn kiddo_nearest_within(
+    points: &[[f32; 3]],
+    tree: &ImmutableKdTree<f32, 3>,
+    squared: f32,
+    k: usize,
+) -> Vec<f32> {
+    let wanted = std::num::NonZero::new(k).unwrap();
+    points
+        .par_iter()
+        .map(|p| {
+            let near = tree
+                .query(p)
+                .nearest_n::<SquaredEuclidean<f32>>(wanted)
+                .within::<SquaredEuclidean<f32>>(squared)
+                .execute();
+            near.last().map_or(0.0, |n| n.distance)
         })
         .collect()
 }
@@ -167,6 +190,18 @@ fn skills(c: &mut Criterion) {
                 &label,
             ),
             |b| b.iter(|| kiddo_within_counts(&points, &tree, squared)),
+        );
+        let jump = DensityJump::new(Vector3::z()).neighborhood_radius(radius);
+        group.bench_function(
+            BenchmarkId::new("density_jump_split (12 within ~30)", &label),
+            |b| b.iter(|| cloud.density_jump_split(black_box(&jump)).unwrap()),
+        );
+        group.bench_function(
+            BenchmarkId::new(
+                "reference: kiddo 13 nearest within of every point (the densities)",
+                &label,
+            ),
+            |b| b.iter(|| kiddo_nearest_within(&points, &tree, squared, 13)),
         );
         drop(tree);
     }

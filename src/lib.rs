@@ -150,9 +150,11 @@ pub use boxes::{Aabb, Obb, OrientedBoxFit, PrincipalAxesMethod};
 pub use camera::{DepthImage, ImageMask, PinholeIntrinsics};
 pub use cloud::{CloudParts, DroppedAttributes, Partition, PointCloud};
 pub use cluster::dbscan::Dbscan;
+pub use cluster::density_jump::{DensityJump, DensityJumpSplit};
 pub use error::{Error, Result};
 pub use features::descriptors::Descriptors;
 pub use features::fpfh::Fpfh;
+pub use features::matching::{DescribedPoints, FeatureMatching};
 pub use hull::ConvexHull;
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
@@ -163,15 +165,16 @@ pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
-    calculate_point_cloud_centroid, cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud,
-    estimate_principal_axes, estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
+    calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
+    cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, estimate_principal_axes,
+    estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
     filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
     filter_point_cloud_using_oriented_bounding_box, filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,
     filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
-    filter_point_cloud_using_voxel_downsampling, project_point_cloud_to_plane,
+    filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
     project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_color,
     segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity, subtract_point_clouds,
 };

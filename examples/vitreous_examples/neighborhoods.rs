@@ -1,7 +1,20 @@
 //! Neighbourhood skills' entries: radius outliers, subtraction, the
-//! principal axis around a point, normal estimation and DBSCAN.
+//! principal axis around a point, normal estimation, DBSCAN and the
+//! density-jump split.
 
 use crate::{CANS, ENGINE, Entry, cloud_with_message, message_only};
+
+/// Distinct colours for clusters.
+const PALETTE: [[u8; 3]; 8] = [
+    [230, 25, 75],
+    [60, 180, 75],
+    [0, 130, 200],
+    [245, 130, 48],
+    [145, 30, 180],
+    [70, 240, 240],
+    [240, 50, 230],
+    [128, 128, 0],
+];
 
 pub const ENTRIES: &[Entry] = &[
     Entry {
@@ -73,12 +86,50 @@ pub const ENTRIES: &[Entry] = &[
             )?;
             let clusters = vitreous::cluster_point_cloud_using_dbscan(&parts, 5.0, 10)?;
             let sizes: Vec<String> = clusters.iter().map(|c| c.len().to_string()).collect();
-            Ok(message_only(format!(
+            let message = format!(
                 "{} clusters among {} points above the floor, sizes {}",
                 clusters.len(),
                 parts.len(),
                 sizes.join(", ")
-            )))
+            );
+            // Each cluster in its own colour, for `--render`.
+            let mut painted: Option<vitreous::PointCloud> = None;
+            for (number, cluster) in clusters.into_iter().enumerate() {
+                let colors = vec![PALETTE[number % PALETTE.len()]; cluster.len()];
+                let cluster = cluster.with_colors(colors)?;
+                painted = Some(match painted {
+                    Some(so_far) => vitreous::add_point_clouds(&so_far, &cluster)?,
+                    None => cluster,
+                });
+            }
+            Ok(cloud_with_message(message, painted.unwrap_or_default()))
+        },
+    },
+    Entry {
+        name: "cluster_point_cloud_based_on_density_jump",
+        sample: CANS,
+        run: |cloud| {
+            // Along z: the dense table and cans against the sparse clutter
+            // above them; 12 neighbours within 10 mm.
+            let [below, above] = vitreous::cluster_point_cloud_based_on_density_jump(
+                cloud,
+                [0.0, 0.0, 1.0].into(),
+                12,
+                10.0,
+                false,
+            )?;
+            let message = format!(
+                "{} points below the density jump, {} above",
+                below.len(),
+                above.len()
+            );
+            let paint = |part: vitreous::PointCloud, color: [u8; 3]| {
+                let colors = vec![color; part.len()];
+                part.with_colors(colors)
+            };
+            let sides =
+                vitreous::add_point_clouds(&paint(below, [40, 90, 220])?, &paint(above, [240, 140, 20])?)?;
+            Ok(cloud_with_message(message, sides))
         },
     },
 ];

@@ -1,9 +1,12 @@
-//! The SDK's descriptor skills: FPFH features.
+//! The SDK's descriptor skills: FPFH features and their matching.
+
+use nalgebra::Point3;
 
 use crate::cloud::PointCloud;
 use crate::error::Result;
 use crate::features::descriptors::Descriptors;
 use crate::features::fpfh::Fpfh;
+use crate::features::matching::{FeatureMatching, check_points};
 
 /// One 33-bin FPFH descriptor per point of `point_cloud`, rows in cloud
 /// order (the SDK's `(N, 33)` array). Normals the cloud has are used;
@@ -40,4 +43,55 @@ pub fn extract_point_cloud_features_using_fpfh(
             .feature_radius(feature_radius)
             .feature_max_neighbors(feature_max_neighbors),
     )
+}
+
+/// The `(source_index, target_index)` correspondences of the nearest
+/// descriptors (exact, any dimension), in ascending source index: mutual
+/// ones with `cross_check`, those of consistent triples with `tuple_test`
+/// (which needs both point sets, one point per descriptor), at most
+/// `max_correspondences` (the nearest descriptors kept). See
+/// [`FeatureMatching`] for every choice the SDK leaves open; the tuple
+/// test draws from the default seed. SDK defaults: `cross_check = true`,
+/// `tuple_test = false`, `tuple_scale = 0.95`, `max_correspondences =
+/// 1000`.
+///
+/// # Errors
+/// Empty descriptors or of different dimensions, `tuple_scale` outside
+/// `(0, 1]`, `max_correspondences` 0, the tuple test without both point
+/// sets, points given whose count differs from their descriptors' or which
+/// are not finite.
+///
+/// ```
+/// use vitreous::{Descriptors, match_features_using_kdtree};
+///
+/// let source = Descriptors::from_rows(&[[0.0f32, 1.0], [4.0, 4.0]])?;
+/// let target = Descriptors::from_rows(&[[4.0f32, 3.9], [0.1, 1.0]])?;
+/// let pairs = match_features_using_kdtree(&source, &target, None, None, true, false, 0.95, 1000)?;
+/// assert_eq!(pairs, [(0, 1), (1, 0)]);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn match_features_using_kdtree(
+    source_features: &Descriptors,
+    target_features: &Descriptors,
+    source_points: Option<&[Point3<f32>]>,
+    target_points: Option<&[Point3<f32>]>,
+    cross_check: bool,
+    tuple_test: bool,
+    tuple_scale: f64,
+    max_correspondences: usize,
+) -> Result<Vec<(usize, usize)>> {
+    let matching = FeatureMatching::new()
+        .cross_check(cross_check)
+        .tuple_test(tuple_test)
+        .tuple_scale(tuple_scale)
+        .max_correspondences(max_correspondences);
+    // A lone point set is still checked, as the SDK checks it.
+    if let Some(points) = source_points {
+        check_points("source_points", points, source_features.len())?;
+    }
+    if let Some(points) = target_points {
+        check_points("target_points", points, target_features.len())?;
+    }
+    matching.matches(source_features, target_features, source_points.zip(target_points))
 }

@@ -15,7 +15,7 @@ pub use camera::{
     convert_depth_image_to_point_cloud, filter_point_cloud_using_mask,
     filter_point_cloud_using_viewpoint_visibility,
 };
-pub use features::extract_point_cloud_features_using_fpfh;
+pub use features::{extract_point_cloud_features_using_fpfh, match_features_using_kdtree};
 pub use geometry::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,
@@ -23,8 +23,9 @@ pub use geometry::{
     scale_point_cloud, segment_point_cloud_using_color, segment_point_cloud_using_vector_proximity,
 };
 pub use neighborhoods::{
-    cluster_point_cloud_using_dbscan, estimate_principal_axis_within_radius,
-    filter_point_cloud_using_radius_outlier_removal, subtract_point_clouds,
+    cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,
+    estimate_principal_axis_within_radius, filter_point_cloud_using_radius_outlier_removal,
+    subtract_point_clouds,
 };
 pub use oriented::{
     calculate_oriented_bounding_box, estimate_principal_axes, filter_point_cloud_using_oriented_bounding_box,

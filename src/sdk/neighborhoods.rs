@@ -1,10 +1,12 @@
 //! Skills on neighbourhoods under the SDK's names: radius outliers, cloud
-//! subtraction, the principal axis around a point and DBSCAN clusters.
+//! subtraction, the principal axis around a point, DBSCAN clusters and the
+//! density-jump split.
 
 use nalgebra::Vector3;
 
 use crate::cloud::PointCloud;
 use crate::cluster::dbscan::Dbscan;
+use crate::cluster::density_jump::DensityJump;
 use crate::error::Result;
 use crate::outliers::RadiusOutlierRemoval;
 
@@ -118,4 +120,43 @@ pub fn cluster_point_cloud_using_dbscan(
         return Ok(vec![point_cloud.clone()]);
     }
     Ok(clusters)
+}
+
+/// The two sides of the largest density jump of `point_cloud` along
+/// `projection_axis`, smaller projections first (exactly two clouds,
+/// attributes kept, either possibly empty). The SDK does not say how the
+/// jump is found; [`DensityJump`] states the method (kNN densities within
+/// the radius, a step detector on their logarithm ordered along the axis).
+/// `is_point_cloud_linear = true`, which fails in the SDK, measures the
+/// density along the axis. SDK defaults: `num_nearest_neighbors = 12`,
+/// `neighborhood_radius = 0.001`, `is_point_cloud_linear = false`.
+///
+/// # Errors
+/// `projection_axis` zero or not finite, `num_nearest_neighbors` 0,
+/// `neighborhood_radius` not finite and positive, fewer than 2 points, a
+/// non-finite position.
+///
+/// ```
+/// use vitreous::{PointCloud, cluster_point_cloud_based_on_density_jump};
+///
+/// // 8 points per unit up to z = 10, then 40 per unit.
+/// let stack: Vec<[f32; 3]> = (0..80).map(|i| [0.0, 0.0, i as f32 / 8.0])
+///     .chain((0..200).map(|i| [0.0, 0.0, 10.0 + i as f32 / 40.0])).collect();
+/// let [low, high] = cluster_point_cloud_based_on_density_jump(&PointCloud::from(stack), [0.0, 0.0, 1.0].into(), 12, 2.0, true)?;
+/// assert_eq!((low.len(), high.len()), (80, 200));
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn cluster_point_cloud_based_on_density_jump(
+    point_cloud: &PointCloud,
+    projection_axis: Vector3<f64>,
+    num_nearest_neighbors: usize,
+    neighborhood_radius: f64,
+    is_point_cloud_linear: bool,
+) -> Result<[PointCloud; 2]> {
+    point_cloud.split_at_density_jump(
+        &DensityJump::new(projection_axis)
+            .num_nearest_neighbors(num_nearest_neighbors)
+            .neighborhood_radius(neighborhood_radius)
+            .is_point_cloud_linear(is_point_cloud_linear),
+    )
 }
