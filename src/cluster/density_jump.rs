@@ -347,7 +347,7 @@ fn largest_jump(
             jump: 0.0,
         };
     };
-    let gaps = GapSums::new(&along, order, radius * LEAST_DISTANCE);
+    let gaps = GapSums::new(along, order, radius * LEAST_DISTANCE);
     let near = coarse.saturating_sub(window).max(window)..=(coarse + window).min(n - window);
     // Fewer than 3 points a side leave too few gaps to compare.
     let refined = splits(near)
