@@ -1,17 +1,19 @@
 //! FPFH descriptors at 100k and 1M points of the tabletop scene (normals
 //! estimated once beforehand, so both sides reuse them;
 //! `VITREOUS_BENCH_PLY=<file>` adds a real file), beside a plain FPFH in
-//! the same run: kiddo's hybrid search of every point, twice, and the pair
-//! features written out directly. Then, at 100k, the mutual matching of
+//! the same run: kiddo's hybrid search of every point, then the definition
+//! written out plainly (`tests/common/fpfh_definition.rs`, the tests'
+//! reference too). Then, at 100k, the mutual matching of
 //! those descriptors with a moved copy's, beside kiddo's 33-dimensional
 //! tree asked the same nearest descriptors both ways.
 //!
 //! `cargo bench --bench features`
 
-use std::f64::consts::PI;
 use std::hint::black_box;
 
 mod common;
+#[path = "../tests/common/fpfh_definition.rs"]
+mod fpfh_definition;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
@@ -45,70 +47,17 @@ fn kiddo_hybrid(
         .collect()
 }
 
-/// The angle features of a pair, as Open3D computes them.
-fn plain_pair(p1: Vector3<f64>, n1: Vector3<f64>, p2: Vector3<f64>, n2: Vector3<f64>) -> [f64; 3] {
-    let d = p2 - p1;
-    let norm = d.norm();
-    let (c1, c2) = (n1.dot(&d) / norm, n2.dot(&d) / norm);
-    let (u, t, d, phi) = if c1.abs().acos() > c2.abs().acos() {
-        (n2, n1, -d, -c2)
-    } else {
-        (n1, n2, d, c1)
-    };
-    let v = d.cross(&u);
-    if norm == 0.0 || v.norm() == 0.0 {
-        return [0.0; 3];
-    }
-    let v = v.normalize();
-    [u.cross(&v).dot(&t).atan2(u.dot(&t)), v.dot(&t), phi]
-}
-
+/// FPFH the plain way: kiddo's hybrid search, then the definition.
 fn plain_fpfh(cloud: &PointCloud, radius: f64, max_nn: usize) -> Vec<[f64; 33]> {
     let points: Vec<[f32; 3]> = cloud.positions().iter().map(|p| [p.x, p.y, p.z]).collect();
     let tree = ImmutableKdTree::new_from_slice(&points).unwrap();
-    let at = |i: usize| Vector3::from(points[i]).cast::<f64>();
-    let normal = |i: usize| cloud.normals().unwrap()[i].cast::<f64>();
-    let squared = (radius * radius) as f32;
-    let bin =
-        |value: f64, low: f64, width: f64| ((11.0 * (value - low) / width).floor()).clamp(0.0, 10.0) as usize;
-    let spfh: Vec<[f64; 33]> = kiddo_hybrid(&points, &tree, squared, max_nn - 1)
-        .par_iter()
-        .enumerate()
-        .map(|(i, near)| {
-            let mut h = [0.0; 33];
-            for &(j, _) in near {
-                let [theta, alpha, phi] = plain_pair(at(i), normal(i), at(j), normal(j));
-                let increment = 100.0 / near.len() as f64;
-                h[bin(theta, -PI, 2.0 * PI)] += increment;
-                h[11 + bin(alpha, -1.0, 2.0)] += increment;
-                h[22 + bin(phi, -1.0, 2.0)] += increment;
-            }
-            h
-        })
+    let positions: Vec<Vector3<f64>> = cloud.positions().iter().map(|p| p.coords.cast()).collect();
+    let normals: Vec<Vector3<f64>> = cloud.normals().unwrap().iter().map(|n| n.cast()).collect();
+    let lists: Vec<Vec<usize>> = kiddo_hybrid(&points, &tree, (radius * radius) as f32, max_nn - 1)
+        .into_iter()
+        .map(|near| near.into_iter().map(|(j, _)| j).collect())
         .collect();
-    kiddo_hybrid(&points, &tree, squared, max_nn - 1)
-        .par_iter()
-        .enumerate()
-        .map(|(i, near)| {
-            let mut h = [0.0; 33];
-            let mut sums = [0.0; 3];
-            for &(j, d2) in near.iter().filter(|(_, d2)| *d2 > 0.0) {
-                for bin in 0..33 {
-                    h[bin] += spfh[j][bin] / d2;
-                    sums[bin / 11] += spfh[j][bin] / d2;
-                }
-            }
-            for bin in 0..33 {
-                let scale = if sums[bin / 11] == 0.0 {
-                    0.0
-                } else {
-                    100.0 / sums[bin / 11]
-                };
-                h[bin] = h[bin] * scale + spfh[i][bin];
-            }
-            h
-        })
-        .collect()
+    fpfh_definition::fpfh_of_lists(&positions, &normals, &lists)
 }
 
 /// The mutual nearest descriptors by kiddo's tree in 33 dimensions.

@@ -50,6 +50,9 @@
 //! | downsampling | [`filter_point_cloud_using_voxel_downsampling`] | [`PointCloud::voxel_downsample`] |
 //! | neighbourhoods | (no SDK name: inside its feature and registration skills) | [`NeighborIndex`]: k nearest ([`NeighborIndex::k_nearest`], [`NeighborIndex::k_nearest_of_each`]), radius and hybrid ([`NeighborIndex::within_radius`], [`NeighborIndex::within_radius_of_each`]) |
 //! | clusters | [`cluster_point_cloud_using_dbscan`] | [`PointCloud::dbscan_labels`], [`PointCloud::dbscan_clusters`] with [`Dbscan`] |
+//! | clusters | [`cluster_point_cloud_based_on_density_jump`] | [`PointCloud::split_at_density_jump`], [`PointCloud::density_jump_split`] with [`DensityJump`] |
+//! | features | [`extract_point_cloud_features_using_fpfh`] | [`PointCloud::fpfh_features`] with [`Fpfh`], giving [`Descriptors`] |
+//! | features | [`match_features_using_kdtree`] | [`FeatureMatching::matches`] |
 //! | normals | (no SDK name: inside its feature and registration skills) | [`PointCloud::estimate_normals`], [`PointCloud::normal_estimates`] with [`NormalEstimation`] and [`NormalOrientation`] |
 //! | outliers | [`filter_point_cloud_using_radius_outlier_removal`] | [`PointCloud::remove_radius_outliers`], [`PointCloud::radius_inlier_indices`] with [`RadiusOutlierRemoval`] |
 //! | clouds | [`subtract_point_clouds`] | [`PointCloud::subtracted`], [`PointCloud::indices_away_from`] |

@@ -4,8 +4,6 @@
 //! made with `tests/scripts/open3d_fpfh_golden.py`), what does not depend
 //! on the frame, the normals reused or estimated, thread counts, errors.
 
-use std::f64::consts::PI;
-
 mod common;
 
 use common::with_threads;
@@ -13,37 +11,6 @@ use nalgebra::{Point3, Rotation3, Vector3};
 use proptest::prelude::*;
 use vitreous::io::LoadOptions;
 use vitreous::{Error, Fpfh, NeighborIndex, NormalEstimation, PointCloud, QuerySelf};
-
-/// Open3D's `ComputePairFeatures`, literally (acos comparison included).
-fn pair_features(p1: Vector3<f64>, n1: Vector3<f64>, p2: Vector3<f64>, n2: Vector3<f64>) -> [f64; 3] {
-    let mut d = p2 - p1;
-    let norm = d.norm();
-    if norm == 0.0 {
-        return [0.0; 3];
-    }
-    let (mut a, mut b) = (n1, n2);
-    let angle1 = a.dot(&d) / norm;
-    let angle2 = b.dot(&d) / norm;
-    let phi = if angle1.abs().acos() > angle2.abs().acos() {
-        a = n2;
-        b = n1;
-        d = -d;
-        -angle2
-    } else {
-        angle1
-    };
-    let v = d.cross(&a);
-    if v.norm() == 0.0 {
-        return [0.0; 3];
-    }
-    let v = v.normalize();
-    let w = a.cross(&v);
-    [w.dot(&b).atan2(a.dot(&b)), v.dot(&b), phi]
-}
-
-fn bin(value: f64, low: f64, width: f64) -> usize {
-    ((11.0 * (value - low) / width).floor()).clamp(0.0, 10.0) as usize
-}
 
 /// FPFH by its definition in f64, from the index's hybrid neighbourhoods.
 fn reference_fpfh(cloud: &PointCloud, radius: f64, max_nn: usize) -> Vec<[f64; 33]> {
@@ -53,50 +20,10 @@ fn reference_fpfh(cloud: &PointCloud, radius: f64, max_nn: usize) -> Vec<[f64; 3
         .unwrap()
         .within_radius_of_each(radius, Some(max_nn - 1), QuerySelf::Excluded)
         .unwrap();
-    let spfh: Vec<[f64; 33]> = (0..cloud.len())
-        .map(|i| {
-            let mut h = [0.0; 33];
-            let neighbors = lists.of(i);
-            for n in neighbors {
-                let j = n.index as usize;
-                let [theta, alpha, phi] = pair_features(positions[i], normals[i], positions[j], normals[j]);
-                let increment = 100.0 / neighbors.len() as f64;
-                h[bin(theta, -PI, 2.0 * PI)] += increment;
-                h[11 + bin(alpha, -1.0, 2.0)] += increment;
-                h[22 + bin(phi, -1.0, 2.0)] += increment;
-            }
-            h
-        })
+    let lists: Vec<Vec<usize>> = (0..cloud.len())
+        .map(|i| lists.of(i).iter().map(|n| n.index as usize).collect())
         .collect();
-    (0..cloud.len())
-        .map(|i| {
-            let mut h = [0.0; 33];
-            if lists.of(i).is_empty() {
-                return h;
-            }
-            let mut sums = [0.0; 3];
-            for n in lists.of(i) {
-                let j = n.index as usize;
-                let d2 = (positions[j] - positions[i]).norm_squared();
-                if d2 == 0.0 {
-                    continue;
-                }
-                for bin in 0..33 {
-                    h[bin] += spfh[j][bin] / d2;
-                    sums[bin / 11] += spfh[j][bin] / d2;
-                }
-            }
-            for bin in 0..33 {
-                let scale = if sums[bin / 11] == 0.0 {
-                    0.0
-                } else {
-                    100.0 / sums[bin / 11]
-                };
-                h[bin] = h[bin] * scale + spfh[i][bin];
-            }
-            h
-        })
-        .collect()
+    common::fpfh_definition::fpfh_of_lists(&positions, &normals, &lists)
 }
 
 /// The largest difference of any bin, relative to the reference's sum.

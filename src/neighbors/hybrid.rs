@@ -5,7 +5,7 @@
 
 use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
 use crate::neighbors::lists::Neighbor;
-use crate::neighbors::ranking::{Layer, Scratch, neighbor_of, push_keys, select_nearest};
+use crate::neighbors::ranking::{Layer, Scratch, neighbor_of, select_nearest};
 use crate::neighbors::search::{inside_distance, squared_limit};
 
 impl NeighborIndex<'_> {
@@ -29,18 +29,7 @@ impl NeighborIndex<'_> {
         let limit = radius * radius;
         let threshold = (limit as f32).next_up();
         for block in 1..=MAX_BLOCK_RADIUS {
-            scratch.gather_runs(&self.grid, cell, block);
-            scratch.keys.clear();
-            for run in &scratch.runs {
-                push_keys(
-                    Layer::fine(&self.grid),
-                    query,
-                    run.clone(),
-                    skip,
-                    threshold,
-                    &mut scratch.keys,
-                );
-            }
+            scratch.block_keys(Layer::fine(&self.grid), cell, block, query, skip, threshold);
             let keys = &mut scratch.keys;
             keys.retain(|&key| f64::from(f32::from_bits((key >> 32) as u32)) <= limit);
             let covers = self.grid.block_covers_grid(cell, block);

@@ -267,18 +267,7 @@ impl<'a> NeighborIndex<'a> {
         found: &mut Vec<Neighbor>,
     ) -> bool {
         for radius in 1..=MAX_BLOCK_RADIUS {
-            scratch.gather_runs(&self.grid, cell, radius);
-            scratch.keys.clear();
-            for run in &scratch.runs {
-                push_keys(
-                    Layer::fine(&self.grid),
-                    query,
-                    run.clone(),
-                    skip,
-                    f32::INFINITY,
-                    &mut scratch.keys,
-                );
-            }
+            scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, f32::INFINITY);
             let keys = &mut scratch.keys;
             let covers = self.grid.block_covers_grid(cell, radius);
             if keys.len() < k {
@@ -377,12 +366,8 @@ impl<'a> NeighborIndex<'a> {
     ) {
         let cell = layer.grid.cell_of(query);
         let block = radius_span(layer.grid, radius);
-        scratch.gather_runs(layer.grid, cell, block);
-        scratch.keys.clear();
         let threshold = ((radius * radius) as f32).next_up();
-        for run in &scratch.runs {
-            push_keys(layer, query, run.clone(), skip, threshold, &mut scratch.keys);
-        }
+        scratch.block_keys(layer, cell, block, query, skip, threshold);
         finish_radius(&mut scratch.keys, radius, max, found);
     }
 

@@ -87,6 +87,26 @@ pub(crate) struct Scratch {
 }
 
 impl Scratch {
+    /// The sort keys of every point of `layer` within the squared distance
+    /// `threshold` of `query` (skipping `skip`) in the block within
+    /// `block` cells of `cell`, into `self.keys`.
+    #[inline(always)]
+    pub(crate) fn block_keys(
+        &mut self,
+        layer: Layer<'_>,
+        cell: [u64; 3],
+        block: u64,
+        query: [f32; 3],
+        skip: Option<u32>,
+        threshold: f32,
+    ) {
+        self.gather_runs(layer.grid, cell, block);
+        self.keys.clear();
+        for run in &self.runs {
+            push_keys(layer, query, run.clone(), skip, threshold, &mut self.keys);
+        }
+    }
+
     /// The runs of grid positions of the block within `radius` cells of
     /// `cell`, into `self.runs` (kept when they are that block's already).
     pub(crate) fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {

@@ -4,6 +4,8 @@
 
 use std::path::PathBuf;
 
+pub mod fpfh_definition;
+
 /// `../shared/data/<relative>`, or `None` (with a message) when the shared
 /// data is not beside the repository. Under CI (`CI` set) its absence fails
 /// the test instead.
