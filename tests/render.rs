@@ -85,3 +85,20 @@ fn empty_clouds_render_blank_halves() {
     );
     assert_eq!(picture.pixel(150 / 2, 150), [250, 250, 250]);
 }
+
+#[test]
+fn normal_lines_are_drawn_only_when_asked_and_only_with_normals() {
+    let bare = vitreous::synthetic::engine_parts(3_000, 2);
+    let with_normals = bare
+        .estimate_normals(&vitreous::NormalEstimation::new().max_neighbors(12))
+        .unwrap();
+    let red = |cloud: &vitreous::PointCloud, lines: bool| {
+        let view = View::new("parts", cloud);
+        let view = if lines { view.with_normal_lines() } else { view };
+        let picture = render_before_after(&view, &view, 400, 200);
+        count(&picture, 0..400, |p| p == [220, 30, 30])
+    };
+    // The scene has red parts of its own: count what the lines add.
+    assert_eq!(red(&bare, true), red(&bare, false));
+    assert!(red(&with_normals, true) > red(&with_normals, false) + 200);
+}

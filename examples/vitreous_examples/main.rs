@@ -26,6 +26,8 @@ struct Outcome {
     cloud: Option<PointCloud>,
     plane: Option<[f64; 4]>,
     message: String,
+    /// Whether `--render` draws the result's normals.
+    normal_lines: bool,
 }
 
 /// One runnable entry: its name, the sample file it loads, and the skill call.
@@ -49,6 +51,15 @@ fn cloud_with_message(message: String, cloud: PointCloud) -> Outcome {
         message,
         cloud: Some(cloud),
         plane: None,
+        normal_lines: false,
+    }
+}
+
+/// An outcome of a cloud with normals, drawn as lines by `--render`.
+fn cloud_with_normal_lines(message: String, cloud: PointCloud) -> Outcome {
+    Outcome {
+        normal_lines: true,
+        ..cloud_with_message(message, cloud)
     }
 }
 
@@ -58,6 +69,7 @@ fn message_only(message: String) -> Outcome {
         message,
         cloud: None,
         plane: None,
+        normal_lines: false,
     }
 }
 
@@ -66,6 +78,7 @@ fn cloud_outcome(cloud: PointCloud, plane: [f64; 4], what: &str) -> Outcome {
         message: format!("{what} {} points", cloud.len()),
         cloud: Some(cloud),
         plane: Some(plane),
+        normal_lines: false,
     }
 }
 
@@ -232,6 +245,11 @@ fn render(input: &PointCloud, outcome: &Outcome, name: &str, path: &Path) -> Res
     let before = plane.map_or(before, |plane| before.with_plane(plane));
     let result = outcome.cloud.as_ref().unwrap_or(input);
     let after = View::new(name, result);
+    let after = if outcome.normal_lines {
+        after.with_normal_lines()
+    } else {
+        after
+    };
     let picture = render_before_after(&before, &after, 1600, 800);
     let io_error = |source| vitreous::Error::Io {
         path: path.into(),

@@ -2,7 +2,7 @@
 //! principal axis around a point, normal estimation, DBSCAN and the
 //! density-jump split.
 
-use crate::{CANS, ENGINE, Entry, cloud_with_message, message_only};
+use crate::{CANS, ENGINE, Entry, cloud_with_message, cloud_with_normal_lines, message_only};
 
 /// Distinct colours for clusters.
 const PALETTE: [[u8; 3]; 8] = [
@@ -72,7 +72,10 @@ pub const ENTRIES: &[Entry] = &[
                 estimates.undetermined()
             );
             let normals = estimates.into_normals();
-            Ok(cloud_with_message(message, cloud.clone().with_normals(normals)?))
+            Ok(cloud_with_normal_lines(
+                message,
+                cloud.clone().with_normals(normals)?,
+            ))
         },
     },
     Entry {

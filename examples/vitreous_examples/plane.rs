@@ -74,6 +74,7 @@ pub const ENTRIES: &[Entry] = &[
                 cloud: None,
                 plane: Some(TABLE_PLANE),
                 message: format!("Plane normal [{:.6}, {:.6}, {:.6}]", normal.x, normal.y, normal.z),
+                normal_lines: false,
             })
         },
     },

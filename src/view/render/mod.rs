@@ -1,7 +1,8 @@
 //! Before/after pictures of a skill (feature `render`): the input on the
 //! left, the output on the right, from one camera; points in their own colours
 //! (or coloured by height), the plane as a green rectangle sized to the cloud
-//! and its normal as a red arrow, a title and point count on each half.
+//! and its normal as a red arrow, optionally the points' normals as short
+//! lines, a title and point count on each half.
 //!
 //! Points are splatted into a depth buffer, so a million points render in a
 //! few tens of milliseconds.
@@ -37,6 +38,12 @@ use crate::view::footprint::Footprint;
 /// Height of the title band at the top of each half, in pixels.
 const TITLE_BAND: usize = 56;
 
+/// Normals drawn at most: more would hide the points.
+const NORMAL_LINES: usize = 1500;
+
+/// A drawn normal's length, as a fraction of the cloud's diagonal.
+const NORMAL_LENGTH: f64 = 0.03;
+
 /// One half of a picture: a titled cloud, optionally with a plane.
 ///
 /// ```
@@ -53,6 +60,7 @@ pub struct View<'a> {
     title: &'a str,
     cloud: &'a PointCloud,
     plane: Option<Plane>,
+    normal_lines: bool,
 }
 
 impl<'a> View<'a> {
@@ -69,7 +77,24 @@ impl<'a> View<'a> {
             title,
             cloud,
             plane: None,
+            normal_lines: false,
         }
+    }
+
+    /// The same view with the cloud's normals drawn as short lines from
+    /// their points (on an even sample of the points; nothing without
+    /// normals).
+    ///
+    /// ```
+    /// let scene = vitreous::synthetic::tabletop_cans(2_000, 1);
+    /// let view = vitreous::render::View::new("normals", &scene).with_normal_lines();
+    /// let picture = vitreous::render::render_before_after(&view, &view, 320, 160);
+    /// assert_eq!(picture.width(), 320);
+    /// ```
+    #[must_use]
+    pub fn with_normal_lines(mut self) -> Self {
+        self.normal_lines = true;
+        self
     }
 
     /// The same view with `plane` drawn in it (and used as the camera's up).
@@ -106,6 +131,9 @@ pub fn render_before_after(before: &View<'_>, after: &View<'_>, width: usize, he
         draw_points(&mut picture, &camera, view.cloud, left);
         if let Some(plane) = view.plane {
             draw_plane(&mut picture, &camera, &plane, view.cloud, left);
+        }
+        if view.normal_lines {
+            draw_normals(&mut picture, &camera, view.cloud, left);
         }
         picture.text(left + 12, 6, view.title, true);
         picture.text(
@@ -265,6 +293,25 @@ fn draw_plane(picture: &mut Picture, camera: &Camera, plane: &Plane, cloud: &Poi
             3,
             NORMAL_RED,
         );
+    }
+}
+
+/// An even sample of the cloud's normals as short lines from their points.
+fn draw_normals(picture: &mut Picture, camera: &Camera, cloud: &PointCloud, left: usize) {
+    let Some(normals) = cloud.normals() else {
+        return;
+    };
+    let (low, high) = bounds(std::iter::once(cloud));
+    let length = (high - low).norm() * NORMAL_LENGTH;
+    let stride = cloud.len().div_ceil(NORMAL_LINES).max(1);
+    for (point, normal) in cloud.positions().iter().zip(normals).step_by(stride) {
+        let from = point.coords.cast::<f64>();
+        let to = from + normal.cast::<f64>() * length;
+        if let (Some(p), Some(q)) = (camera.project(&from), camera.project(&to)) {
+            // Over the points: a normal is a mark on the surface, not part of it.
+            let shift = |p: [f32; 3]| [p[0] + left as f32, p[1], 0.0];
+            picture.line(shift(p), shift(q), 1, NORMAL_RED);
+        }
     }
 }
 
