@@ -88,7 +88,7 @@ fn empty_clouds_render_blank_halves() {
 
 #[test]
 fn normal_lines_are_drawn_only_when_asked_and_only_with_normals() {
-    let bare = vitreous::synthetic::engine_parts(3_000, 2);
+    let bare = vitreous::PointCloud::new(vitreous::synthetic::engine_parts(3_000, 2).positions().to_vec());
     let with_normals = bare
         .estimate_normals(&vitreous::NormalEstimation::new().max_neighbors(12))
         .unwrap();
