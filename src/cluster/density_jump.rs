@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::kernel::parallel;
+use crate::kernel::{finite, parallel};
 use crate::neighbors::batch::Neighborhood;
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::QuerySelf;
@@ -216,19 +216,11 @@ impl PointCloud {
                 format!("needs at least 2 points to split, got {}", self.len()),
             ));
         }
-        if let Some(index) = self
-            .positions()
-            .iter()
-            .position(|p| !p.iter().all(|c| c.is_finite()))
-        {
-            let p = self.positions()[index];
-            return Err(Error::NonFinitePoint {
-                index,
-                position: [p.x, p.y, p.z],
-            });
+        let positions = self.positions();
+        if let Some(index) = positions.iter().position(|p| !finite::is_finite(p)) {
+            return Err(finite::non_finite_error(positions, index));
         }
-        let along: Vec<f64> = self
-            .positions()
+        let along: Vec<f64> = positions
             .iter()
             .map(|p| p.coords.cast::<f64>().dot(&axis))
             .collect();

@@ -11,7 +11,7 @@ use crate::features::pair::{BINS, Histogram, LENGTH, Oriented, SUB_HISTOGRAM_SUM
 use crate::neighbors::batch::Neighborhood;
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::{Neighbor, QuerySelf};
-use crate::normals::NormalEstimation;
+use crate::normals::{NormalEstimation, normal_estimates_on};
 
 /// The neighbourhoods of [`PointCloud::fpfh_features`], with the SDK's
 /// names and defaults (in the cloud's units, which the SDK's defaults
@@ -184,7 +184,8 @@ impl PointCloud {
                 normals
             }
             None => {
-                estimated = self.normal_estimates(&fpfh.normal_estimation())?.into_normals();
+                let estimation = fpfh.normal_estimation();
+                estimated = normal_estimates_on(&index, self.positions(), &estimation)?.into_normals();
                 &estimated
             }
         };

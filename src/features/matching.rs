@@ -10,7 +10,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{Error, Result};
 use crate::features::descriptor_tree::{DescriptorTree, Nearest};
 use crate::features::descriptors::Descriptors;
-use crate::kernel::parallel;
+use crate::kernel::{finite, parallel};
 
 /// Tuple-test draws per candidate correspondence, as FGR draws.
 const TRIALS_PER_CANDIDATE: usize = 100;
@@ -320,7 +320,7 @@ pub(crate) fn check_points(name: &'static str, points: &[Point3<f32>], descripto
             format!("has {} points for {descriptors} descriptors", points.len()),
         ));
     }
-    match points.iter().position(|p| !p.iter().all(|c| c.is_finite())) {
+    match points.iter().position(|p| !finite::is_finite(p)) {
         Some(index) => Err(Error::parameter(
             name,
             format!(

@@ -280,32 +280,41 @@ impl PointCloud {
     /// ```
     pub fn normal_estimates(&self, estimation: &NormalEstimation) -> Result<NormalEstimates> {
         estimation.check()?;
-        let index = NeighborIndex::new(self)?;
-        let neighborhood = match estimation.search_radius {
-            Some(radius) => Neighborhood::Within {
-                radius,
-                max_neighbors: Some(estimation.max_neighbors),
-            },
-            None => Neighborhood::Nearest(estimation.max_neighbors.min(self.len())),
-        };
-        let positions = self.positions();
-        let mut estimates = index.map_each(neighborhood, QuerySelf::Included, |_, neighbors| {
-            estimate(positions, neighbors)
-        })?;
-        match estimation.orientation {
-            NormalOrientation::TowardsViewpoint(viewpoint) => {
-                orient::towards(positions, &mut estimates, viewpoint);
-            }
-            NormalOrientation::ConsistentTangentPlane { neighbors } => {
-                orient::consistently(&index, positions, &mut estimates, neighbors)?;
-            }
-        }
-        Ok(NormalEstimates {
-            normals: estimates.iter().map(|e| e.normal.cast::<f32>()).collect(),
-            curvatures: estimates.iter().map(|e| e.curvature as f32).collect(),
-            undetermined: estimates.iter().filter(|e| !e.determined).count(),
-        })
+        normal_estimates_on(&NeighborIndex::new(self)?, self.positions(), estimation)
     }
+}
+
+/// [`PointCloud::normal_estimates`] on an index already built over
+/// `positions`, for skills that search the same cloud again afterwards.
+/// `estimation` must be checked.
+pub(crate) fn normal_estimates_on(
+    index: &NeighborIndex<'_>,
+    positions: &[Point3<f32>],
+    estimation: &NormalEstimation,
+) -> Result<NormalEstimates> {
+    let neighborhood = match estimation.search_radius {
+        Some(radius) => Neighborhood::Within {
+            radius,
+            max_neighbors: Some(estimation.max_neighbors),
+        },
+        None => Neighborhood::Nearest(estimation.max_neighbors.min(positions.len())),
+    };
+    let mut estimates = index.map_each(neighborhood, QuerySelf::Included, |_, neighbors| {
+        estimate(positions, neighbors)
+    })?;
+    match estimation.orientation {
+        NormalOrientation::TowardsViewpoint(viewpoint) => {
+            orient::towards(positions, &mut estimates, viewpoint);
+        }
+        NormalOrientation::ConsistentTangentPlane { neighbors } => {
+            orient::consistently(index, positions, &mut estimates, neighbors)?;
+        }
+    }
+    Ok(NormalEstimates {
+        normals: estimates.iter().map(|e| e.normal.cast::<f32>()).collect(),
+        curvatures: estimates.iter().map(|e| e.curvature as f32).collect(),
+        undetermined: estimates.iter().filter(|e| !e.determined).count(),
+    })
 }
 
 /// The normal and curvature of the points `neighbors` of `positions`.

@@ -86,12 +86,12 @@ pub fn match_features_using_kdtree(
         .tuple_test(tuple_test)
         .tuple_scale(tuple_scale)
         .max_correspondences(max_correspondences);
-    // A lone point set is still checked, as the SDK checks it.
-    if let Some(points) = source_points {
-        check_points("source_points", points, source_features.len())?;
-    }
-    if let Some(points) = target_points {
-        check_points("target_points", points, target_features.len())?;
+    // A lone point set is still checked, as the SDK checks it; a pair is
+    // checked by the matching.
+    match (source_points, target_points) {
+        (Some(points), None) => check_points("source_points", points, source_features.len())?,
+        (None, Some(points)) => check_points("target_points", points, target_features.len())?,
+        _ => {}
     }
     matching.matches(source_features, target_features, source_points.zip(target_points))
 }
