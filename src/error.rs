@@ -81,6 +81,16 @@ pub enum Error {
         reason: String,
     },
 
+    /// A registration has nothing to fit: too few points, or too few
+    /// correspondences within the distance at the start.
+    #[error("{method} cannot register the clouds: {reason}")]
+    Registration {
+        /// The registration asked for, e.g. `point-to-point ICP`.
+        method: &'static str,
+        /// What is missing, with the counts.
+        reason: String,
+    },
+
     /// A PLY file (or byte stream) that cannot be read as a point cloud:
     /// the [`PlyError`](crate::io::PlyError) says what kind of fault and
     /// where.

@@ -136,6 +136,7 @@ mod noise;
 mod normals;
 mod outliers;
 mod plane;
+mod registration;
 mod sdk;
 mod segment;
 pub mod synthetic;
@@ -165,6 +166,11 @@ pub use noise::WhiteNoise;
 pub use normals::{NormalEstimates, NormalEstimation, NormalOrientation};
 pub use outliers::{OutlierRemoval, RadiusOutlierRemoval};
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};
+pub use registration::Registration;
+pub use registration::icp::PointToPointIcp;
+pub use registration::motion::Motion;
+pub use registration::plane_icp::{PointToPlaneIcp, RobustKernel};
+pub use registration::sampling::{RotationSampling, TranslationSampling};
 pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,

@@ -2,7 +2,7 @@
 //! Open3D's definitions: [`PointCloud::fpfh_features`] and its options
 //! [`Fpfh`].
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
@@ -180,7 +180,7 @@ impl PointCloud {
         let estimated;
         let normals = match self.normals() {
             Some(normals) => {
-                check_finite_normals(normals)?;
+                crate::kernel::finite::check_finite_normals("point_cloud", normals)?;
                 normals
             }
             None => {
@@ -245,19 +245,4 @@ fn fast_histogram(
     Histogram(std::array::from_fn(|bin| {
         (weighted[bin] * scales[bin / BINS] + f64::from(own[bin])) as f32
     }))
-}
-
-/// Every given normal must be finite: a NaN would spread through every
-/// neighbour's descriptor.
-fn check_finite_normals(normals: &[Vector3<f32>]) -> Result<()> {
-    match normals
-        .iter()
-        .position(|normal| !normal.iter().all(|c| c.is_finite()))
-    {
-        Some(index) => Err(Error::parameter(
-            "point_cloud",
-            format!("normal {index} is not finite: {:?}", normals[index].as_slice()),
-        )),
-        None => Ok(()),
-    }
 }

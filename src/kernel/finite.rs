@@ -1,7 +1,7 @@
 //! Finiteness of positions, tested branch-free inside the kernels, and the
 //! error naming the first non-finite one.
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use crate::error::{Error, Result};
 
@@ -59,5 +59,20 @@ mod tests {
             assert_eq!(is_non_finite(value), !value.is_finite(), "{value}");
             assert_eq!(is_non_finite(-value), !value.is_finite(), "{value}");
         }
+    }
+}
+
+/// Every given normal must be finite: a NaN would spread through every
+/// result that reads it. The error names the cloud parameter `name`.
+pub(crate) fn check_finite_normals(name: &'static str, normals: &[Vector3<f32>]) -> Result<()> {
+    match normals
+        .iter()
+        .position(|normal| !normal.iter().all(|c| c.is_finite()))
+    {
+        Some(index) => Err(Error::parameter(
+            name,
+            format!("normal {index} is not finite: {:?}", normals[index].as_slice()),
+        )),
+        None => Ok(()),
     }
 }

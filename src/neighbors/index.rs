@@ -233,7 +233,7 @@ impl<'a> NeighborIndex<'a> {
     }
 
     /// `point` in the index's centred frame.
-    fn query_point(&self, point: Point3<f64>) -> Result<[f32; 3]> {
+    pub(super) fn query_point(&self, point: Point3<f64>) -> Result<[f32; 3]> {
         let centred = centre(&self.centroid, point);
         if centred.iter().all(|value| value.is_finite()) {
             Ok(centred)

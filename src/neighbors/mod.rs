@@ -9,7 +9,8 @@
 //!   query cell, ranks candidates ([`ranking`]) by (squared distance, index)
 //!   packed in a `u64`, widens the block or asks the tree when the block
 //!   cannot settle; [`lists`] holds what it returns, `hybrid` its hybrid
-//!   query on the nearest cells first.
+//!   query on the nearest cells first, `closest` its nearest-within query
+//!   for points outside the cloud (registration's correspondences).
 //! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
 //!   cannot settle to a coarse grid and then to the tree.
 //! - [`search`]: one pass of queries over a grid: each query measured against
@@ -30,6 +31,7 @@
 pub(crate) mod batch;
 pub(crate) mod candidates;
 pub(crate) mod centred;
+pub(crate) mod closest;
 pub(crate) mod grid;
 mod hybrid;
 pub(crate) mod index;

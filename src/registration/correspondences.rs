@@ -1,0 +1,129 @@
+//! One pass of correspondences: every source point moved by the current
+//! motion, paired with its nearest target point within the correspondence
+//! distance, and the sums a registration step needs gathered on the way,
+//! without storing the pairs.
+//!
+//! The sums are taken in a frame centred on the target's centroid, so a
+//! scene far from the origin loses nothing to cancellation, per work unit
+//! of source points and then across units in order: the same bytes for any
+//! thread count.
+
+use nalgebra::{Point3, Similarity3, Vector3};
+
+use crate::cloud::{PointCloud, mean_of};
+use crate::error::Result;
+use crate::kernel::parallel;
+use crate::neighbors::closest::ClosestScratch;
+use crate::neighbors::index::NeighborIndex;
+
+/// The target of a registration: its search index, its positions and the
+/// centre of the working frame.
+pub(crate) struct Target<'a> {
+    pub(crate) index: NeighborIndex<'a>,
+    pub(crate) positions: &'a [Point3<f32>],
+    /// The target's f64 centroid: the working frame's origin.
+    pub(crate) origin: Vector3<f64>,
+}
+
+impl<'a> Target<'a> {
+    /// The target `cloud` indexed.
+    ///
+    /// # Errors
+    /// As [`NeighborIndex::new`].
+    pub(crate) fn new(cloud: &'a PointCloud) -> Result<Self> {
+        let index = NeighborIndex::new(cloud)?;
+        let positions = cloud.positions();
+        Ok(Target {
+            index,
+            positions,
+            origin: mean_of(positions, |point| point.coords.cast::<f64>()),
+        })
+    }
+}
+
+/// What a registration step sums over the correspondences of a pass.
+pub(crate) trait Sums: Send + Sized {
+    /// Adds the pair of the moved source point `moved` and the target point
+    /// `target` (both in the working frame), the target's index `at`.
+    fn add(&mut self, moved: Vector3<f64>, target: Vector3<f64>, at: usize);
+
+    /// Adds the sums of a later work unit.
+    fn merge(&mut self, later: Self);
+}
+
+/// The result of a pass: how many source points found a target point, the
+/// sum of their squared distances (f64, from the f32 positions), and the
+/// step's sums.
+pub(crate) struct Pass<S> {
+    pub(crate) count: usize,
+    pub(crate) squared_sum: f64,
+    pub(crate) sums: S,
+}
+
+impl<S> Pass<S> {
+    /// Open3D's fitness: the fraction of the `source_len` source points
+    /// with a correspondence.
+    pub(crate) fn fitness(&self, source_len: usize) -> f64 {
+        self.count as f64 / source_len as f64
+    }
+
+    /// Open3D's inlier RMSE: the root mean squared distance of the
+    /// correspondences, 0 without any.
+    pub(crate) fn inlier_rmse(&self) -> f64 {
+        if self.count == 0 {
+            0.0
+        } else {
+            (self.squared_sum / self.count as f64).sqrt()
+        }
+    }
+}
+
+/// The correspondences of `source` moved by `motion` within `distance` of
+/// `target`, summed by `empty()`'s [`Sums`].
+///
+/// A source point's correspondence is the target point nearest to it (as
+/// the neighbour search measures, ties by index) among those within
+/// `distance` (inclusive).
+///
+/// # Errors
+/// [`crate::Error::InvalidParameter`] naming `point` when a moved point is
+/// not finite (a motion that overflows f32).
+pub(crate) fn pass<S: Sums>(
+    target: &Target<'_>,
+    source: &[Point3<f32>],
+    motion: &Similarity3<f64>,
+    distance: f64,
+    empty: impl Fn() -> S + Sync,
+) -> Result<Pass<S>> {
+    let units = parallel::map_chunks(source, |_, unit| {
+        let mut buffers = ClosestScratch::default();
+        let mut found = Pass {
+            count: 0,
+            squared_sum: 0.0,
+            sums: empty(),
+        };
+        for point in unit {
+            let moved = motion.transform_point(&point.cast::<f64>());
+            if let Some(neighbor) = target.index.nearest_within(moved, distance, &mut buffers)? {
+                let at = neighbor.index as usize;
+                let paired = target.positions[at].coords.cast::<f64>();
+                found.count += 1;
+                found.squared_sum += (moved.coords - paired).norm_squared();
+                found.sums.add(moved.coords - target.origin, paired - target.origin, at);
+            }
+        }
+        Ok(found)
+    });
+    let mut total = Pass {
+        count: 0,
+        squared_sum: 0.0,
+        sums: empty(),
+    };
+    for unit in units {
+        let unit = unit?;
+        total.count += unit.count;
+        total.squared_sum += unit.squared_sum;
+        total.sums.merge(unit.sums);
+    }
+    Ok(total)
+}
