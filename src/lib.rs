@@ -58,6 +58,11 @@
 //! | clouds | [`subtract_point_clouds`] | [`PointCloud::subtracted`], [`PointCloud::indices_away_from`] |
 //! | axes | [`estimate_principal_axis_within_radius`] | [`PointCloud::principal_axis_within_radius`] |
 //! | outliers | [`filter_point_cloud_using_statistical_outlier_removal`] | [`PointCloud::remove_statistical_outliers`], [`PointCloud::statistical_inlier_indices`] with [`OutlierRemoval`] |
+//! | registration | [`register_point_clouds_using_centroid_translation`] | [`PointCloud::centroid_translation_to`], giving a [`Motion`] |
+//! | registration | [`register_point_clouds_using_point_to_point_icp`] | [`PointCloud::register_point_to_point`] with [`PointToPointIcp`], giving a [`Registration`] |
+//! | registration | [`register_point_clouds_using_point_to_plane_icp`] | [`PointCloud::register_point_to_plane`] with [`PointToPlaneIcp`] and [`RobustKernel`] |
+//! | registration | [`register_point_clouds_using_rotation_sampler_icp`] | [`PointCloud::register_by_rotation_sampling`] with [`RotationSampling`] |
+//! | registration | [`register_point_clouds_using_cuboid_translation_sampler_icp`] | [`PointCloud::register_by_translation_sampling`] with [`TranslationSampling`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
@@ -184,7 +189,10 @@ pub use sdk::{
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,
     filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
     filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
-    project_point_cloud_to_plane_defined_by_point_normal, scale_point_cloud, segment_point_cloud_using_color,
+    project_point_cloud_to_plane_defined_by_point_normal, register_point_clouds_using_centroid_translation,
+    register_point_clouds_using_cuboid_translation_sampler_icp,
+    register_point_clouds_using_point_to_plane_icp, register_point_clouds_using_point_to_point_icp,
+    register_point_clouds_using_rotation_sampler_icp, scale_point_cloud, segment_point_cloud_using_color,
     segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity, subtract_point_clouds,
 };
 pub use segment::Line;

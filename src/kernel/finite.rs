@@ -40,6 +40,21 @@ pub(crate) fn non_finite_error(positions: &[Point3<f32>], index: usize) -> Error
     }
 }
 
+/// Every given normal must be finite: a NaN would spread through every
+/// result that reads it. The error names the cloud parameter `name`.
+pub(crate) fn check_finite_normals(name: &'static str, normals: &[Vector3<f32>]) -> Result<()> {
+    match normals
+        .iter()
+        .position(|normal| !normal.iter().all(|c| c.is_finite()))
+    {
+        Some(index) => Err(Error::parameter(
+            name,
+            format!("normal {index} is not finite: {:?}", normals[index].as_slice()),
+        )),
+        None => Ok(()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -59,20 +74,5 @@ mod tests {
             assert_eq!(is_non_finite(value), !value.is_finite(), "{value}");
             assert_eq!(is_non_finite(-value), !value.is_finite(), "{value}");
         }
-    }
-}
-
-/// Every given normal must be finite: a NaN would spread through every
-/// result that reads it. The error names the cloud parameter `name`.
-pub(crate) fn check_finite_normals(name: &'static str, normals: &[Vector3<f32>]) -> Result<()> {
-    match normals
-        .iter()
-        .position(|normal| !normal.iter().all(|c| c.is_finite()))
-    {
-        Some(index) => Err(Error::parameter(
-            name,
-            format!("normal {index} is not finite: {:?}", normals[index].as_slice()),
-        )),
-        None => Ok(()),
     }
 }

@@ -5,14 +5,96 @@
 use nalgebra::Point3;
 
 use crate::error::Result;
-use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex, radius_span};
-use crate::neighbors::lists::Neighbor;
-use crate::neighbors::ranking::{Layer, Scratch};
+use std::ops::Range;
 
-/// Reusable buffers of one task's nearest-within queries.
+use crate::kernel::{parallel, simd};
+use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
+use crate::neighbors::lists::Neighbor;
+use crate::neighbors::ranking::{Scratch, neighbor_of};
+use crate::neighbors::search::{inside_distance, squared_limit};
+
+/// Lanes of the running minimum: wide enough for the compiler to keep
+/// whole vectors of distances in flight.
+const MINIMUM_LANES: usize = 8;
+
+/// The squared distance of `point` from `query`, measured as the ranking
+/// measures it.
+#[inline(always)]
+fn squared_distance(point: [f32; 3], query: [f32; 3]) -> f32 {
+    let [dx, dy, dz] = [point[0] - query[0], point[1] - query[1], point[2] - query[2]];
+    (dx * dx + dy * dy) + dz * dz
+}
+
+/// The smallest squared distance from `query` of the points of each of
+/// `runs` (each into `minima`, infinity for an empty run), and
+/// of them all: lane-wise minima that the compiler turns into vector code
+/// when [`simd::dispatch`] compiles this for the CPU's vector instructions.
+struct BlockMinimum<'a> {
+    columns: [&'a [f32]; 3],
+    runs: &'a [Range<usize>],
+    query: [f32; 3],
+    minima: &'a mut Vec<f32>,
+}
+
+impl simd::Kernel for BlockMinimum<'_> {
+    type Output = f32;
+
+    #[inline(always)]
+    fn run(self) -> f32 {
+        let [xs, ys, zs] = self.columns;
+        self.minima.clear();
+        let mut nearest = f32::INFINITY;
+        for run in self.runs {
+            let minimum = run_minimum([&xs[run.clone()], &ys[run.clone()], &zs[run.clone()]], self.query);
+            self.minima.push(minimum);
+            nearest = nearest.min(minimum);
+        }
+        nearest
+    }
+}
+
+/// The smallest squared distance from `query` of the points in the three
+/// coordinate `columns` (infinity for none).
+#[inline(always)]
+fn run_minimum(columns: [&[f32]; 3], query: [f32; 3]) -> f32 {
+    let [xs, ys, zs] = columns;
+    let mut lanes = [f32::INFINITY; MINIMUM_LANES];
+    let whole = xs.len() / MINIMUM_LANES * MINIMUM_LANES;
+    let (xs_whole, ys_whole, zs_whole) = (&xs[..whole], &ys[..whole], &zs[..whole]);
+    for ((x, y), z) in xs_whole
+        .chunks_exact(MINIMUM_LANES)
+        .zip(ys_whole.chunks_exact(MINIMUM_LANES))
+        .zip(zs_whole.chunks_exact(MINIMUM_LANES))
+    {
+        for lane in 0..MINIMUM_LANES {
+            let squared = squared_distance([x[lane], y[lane], z[lane]], query);
+            lanes[lane] = if squared < lanes[lane] {
+                squared
+            } else {
+                lanes[lane]
+            };
+        }
+    }
+    let mut minimum = lanes.into_iter().fold(f32::INFINITY, f32::min);
+    for at in whole..xs.len() {
+        minimum = minimum.min(squared_distance([xs[at], ys[at], zs[at]], query));
+    }
+    minimum
+}
+
+/// The sort key of `neighbor`, as [`crate::neighbors::ranking`] packs it.
+fn key_of(neighbor: Neighbor) -> u64 {
+    u64::from(neighbor.squared_distance.to_bits()) << 32 | u64::from(neighbor.index)
+}
+
+/// Reusable buffers of one task's nearest-within queries: the runs of one
+/// block of each width, since consecutive queries that need different
+/// widths would otherwise gather each block again.
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
-    scratch: Scratch,
+    blocks: [Scratch; MAX_BLOCK_RADIUS as usize],
+    /// Each run's smallest squared distance, for the tie-break.
+    minima: Vec<f32>,
     found: Vec<Neighbor>,
 }
 
@@ -35,20 +117,93 @@ impl NeighborIndex<'_> {
         if self.squared_distance_to_grid(query) > radius * radius {
             return Ok(None);
         }
-        let ClosestScratch { scratch, found } = buffers;
-        found.clear();
-        if radius_span(&self.grid, radius) <= MAX_BLOCK_RADIUS {
-            if !self.hybrid_in_blocks(query, None, radius, 1, scratch, found) {
-                self.within_radius_of(Layer::fine(&self.grid), query, None, radius, Some(1), scratch, found);
+        let limit = radius * radius;
+        let threshold = (limit as f32).next_up();
+        let ClosestScratch {
+            blocks,
+            minima,
+            found,
+        } = buffers;
+        let key = match self.nearest_in_blocks(query, threshold, blocks, minima) {
+            Some(key) => key,
+            None => {
+                found.clear();
+                self.k_nearest_by_tree(query, None, 1, &mut blocks[0], found);
+                found.first().map(|neighbor| key_of(*neighbor))
             }
-        } else {
-            let cell = self.grid.cell_of(query);
-            if !self.k_nearest_in_blocks(query, cell, None, 1, scratch, found) {
-                self.k_nearest_by_tree(query, None, 1, scratch, found);
+        };
+        Ok(key
+            .map(neighbor_of)
+            .filter(|neighbor| f64::from(neighbor.squared_distance) <= limit))
+    }
+
+    /// The smallest sort key within the squared distance `threshold` of
+    /// `query`, from blocks of 1 cell up to [`MAX_BLOCK_RADIUS`] around the
+    /// query's (`Some(None)` when a block shows there is none); `None` when
+    /// no block settles it. A block settles it when its nearest is surely
+    /// nearer than any point outside it, or when it holds the whole ball.
+    /// One running minimum, no list: a correspondence needs one neighbour.
+    fn nearest_in_blocks(
+        &self,
+        query: [f32; 3],
+        threshold: f32,
+        blocks: &mut [Scratch; MAX_BLOCK_RADIUS as usize],
+        minima: &mut Vec<f32>,
+    ) -> Option<Option<u64>> {
+        let cell = self.grid.cell_of(query);
+        let [xs, ys, zs] = self.grid.columns();
+        let ids = self.grid.ids();
+        for (block, scratch) in (1..=MAX_BLOCK_RADIUS).zip(blocks.iter_mut()) {
+            scratch.gather_runs(&self.grid, cell, block);
+            let nearest = simd::dispatch(BlockMinimum {
+                columns: [xs, ys, zs],
+                runs: &scratch.runs,
+                query,
+                minima,
+            });
+            let best = if nearest <= threshold {
+                let lowest = scratch
+                    .runs
+                    .iter()
+                    .zip(minima.iter())
+                    .filter(|&(_, &minimum)| minimum == nearest)
+                    .flat_map(|(run, _)| run.clone())
+                    .filter(|&at| squared_distance([xs[at], ys[at], zs[at]], query) == nearest)
+                    .map(|at| ids[at])
+                    .min()
+                    .expect("the minimum was found among these points");
+                u64::from(nearest.to_bits()) << 32 | u64::from(lowest)
+            } else {
+                u64::MAX
+            };
+            let covers = self.grid.block_covers_grid(cell, block);
+            let surely_inside =
+                squared_limit(inside_distance(query, &self.grid.block_faces(cell, block)).max(0.0));
+            if best != u64::MAX && (covers || f32::from_bits((best >> 32) as u32) <= surely_inside) {
+                return Some(Some(best));
             }
-            found.retain(|neighbor| f64::from(neighbor.squared_distance) <= radius * radius);
+            if best == u64::MAX && (covers || threshold <= surely_inside) {
+                return Some(None);
+            }
         }
-        Ok(found.first().copied())
+        None
+    }
+
+    /// The indices of `points` in the order of the grid cells they fall
+    /// in (then by index): queries in that order meet the cells of their
+    /// neighbours one after another, so the gathered block is reused and
+    /// stays in cache. Points that are not finite come last.
+    pub(crate) fn query_order(&self, points: &[Point3<f64>]) -> Vec<u32> {
+        let [nx, ny, _] = self.grid.dims;
+        let mut keyed: Vec<(u64, u32)> = parallel::map_collect_enumerated(points, |index, point| {
+            let key = self.query_point(*point).map_or(u64::MAX, |query| {
+                let [x, y, z] = self.grid.cell_of(query);
+                (z * ny + y) * nx + x
+            });
+            (key, index as u32)
+        });
+        parallel::sort_unstable_by_key(&mut keyed, |&pair| pair);
+        keyed.into_iter().map(|(_, index)| index).collect()
     }
 
     /// The squared distance from the centred `query` to the box of the
@@ -76,19 +231,14 @@ mod tests {
     use super::*;
     use crate::cloud::PointCloud;
 
-    fn brute_force(points: &[[f32; 3]], query: [f64; 3], radius: f64) -> Option<u32> {
-        let index = NeighborIndex::new(&PointCloud::from(points.to_vec())).unwrap();
-        index
-            .within_radius(query, radius)
-            .unwrap()
-            .first()
-            .map(|neighbor| neighbor.index)
-    }
-
     proptest! {
         #[test]
-        fn the_nearest_within_is_the_radius_search_cut_to_one(
-            points in prop::collection::vec(prop::array::uniform3(-10.0f32..10.0), 1..300),
+        fn the_nearest_within_is_the_first_of_the_radius_search(
+            // Coarse coordinates make duplicates and ties.
+            points in prop_oneof![
+                prop::collection::vec(prop::array::uniform3(-10.0f32..10.0), 1..300),
+                prop::collection::vec(prop::array::uniform3((-8i32..8).prop_map(|v| v as f32 * 0.5)), 1..300),
+            ],
             queries in prop::collection::vec(prop::array::uniform3(-30.0f64..30.0), 1..20),
             radius in prop_oneof![0.01f64..1.0, 1.0f64..50.0],
         ) {
@@ -97,7 +247,8 @@ mod tests {
             let mut buffers = ClosestScratch::default();
             for query in queries {
                 let found = index.nearest_within(query.into(), radius, &mut buffers).unwrap();
-                prop_assert_eq!(found.map(|n| n.index), brute_force(&points, query, radius));
+                let listed = index.within_radius(query, radius).unwrap();
+                prop_assert_eq!(found, listed.first().copied());
             }
         }
     }

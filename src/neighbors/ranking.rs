@@ -114,13 +114,24 @@ impl Scratch {
         if self.runs_of == Some(block) {
             return;
         }
+        // Each row's cursor may stay where the last block left it when this
+        // block is of the same grid and width and its cell comes later in
+        // key order: every row then starts at a key no lower than before
+        // (a later cell is later in z, or in y at the same z, or in x at
+        // the same row), and the cursors only move forward. Queries in
+        // cell order so find their rows in a step or two.
+        let forward = self.runs_of.is_some_and(|(last_grid, last_cell, last_radius)| {
+            last_grid == block.0 && last_radius == radius && row_major(last_cell) <= row_major(cell)
+        });
         self.runs_of = Some(block);
         // A block wider than the grid holds all of it: no wider one is needed
         // (a cloud of one repeated point has cells far smaller than any radius).
         let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
         let side = (2 * radius + 1) as usize;
-        self.cursors.clear();
-        self.cursors.resize(side * side, None);
+        if !forward {
+            self.cursors.clear();
+            self.cursors.resize(side * side, None);
+        }
         self.runs.clear();
         let runs = &mut self.runs;
         grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
@@ -129,4 +140,9 @@ impl Scratch {
             }
         });
     }
+}
+
+/// The order of cells by key, row-major with x fastest: z, then y, then x.
+fn row_major([x, y, z]: [u64; 3]) -> [u64; 3] {
+    [z, y, x]
 }

@@ -68,7 +68,11 @@ impl PointSums {
         };
         let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation));
         let translation = mean_target - scale * (rotation * mean_moved);
-        Some(Similarity3::from_parts(Translation3::from(translation), rotation, scale))
+        Some(Similarity3::from_parts(
+            Translation3::from(translation),
+            rotation,
+            scale,
+        ))
     }
 }
 
@@ -106,7 +110,11 @@ impl<'a> PlaneSums<'a> {
         }
         let x = svd.solve(&self.right_side, largest * 1e-12).ok()?;
         let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(x[0], x[1], x[2]));
-        Some(Similarity3::from_parts(Translation3::new(x[3], x[4], x[5]), rotation, 1.0))
+        Some(Similarity3::from_parts(
+            Translation3::new(x[3], x[4], x[5]),
+            rotation,
+            1.0,
+        ))
     }
 }
 
@@ -151,7 +159,13 @@ mod tests {
             UnitQuaternion::from_euler_angles(0.4, -0.7, 2.9),
             1.7,
         );
-        let points = [[0.0, 0.0, 0.0], [1.0, 0.2, 0.0], [0.1, 1.0, 0.3], [0.5, 0.4, 1.2], [-0.3, 0.8, -0.6]];
+        let points = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.2, 0.0],
+            [0.1, 1.0, 0.3],
+            [0.5, 0.4, 1.2],
+            [-0.3, 0.8, -0.6],
+        ];
         let pairs: Vec<_> = points
             .iter()
             .map(|&p| {
@@ -173,7 +187,17 @@ mod tests {
             .map(mirror)
             .into();
         let found = summed(&pairs).umeyama(false).unwrap();
-        assert!((found.isometry.rotation.to_rotation_matrix().matrix().determinant() - 1.0).abs() < 1e-12);
+        assert!(
+            (found
+                .isometry
+                .rotation
+                .to_rotation_matrix()
+                .matrix()
+                .determinant()
+                - 1.0)
+                .abs()
+                < 1e-12
+        );
         assert!(summed(&pairs[..2]).umeyama(false).is_none());
     }
 }

@@ -16,6 +16,10 @@ use crate::kernel::parallel;
 use crate::neighbors::closest::ClosestScratch;
 use crate::neighbors::index::NeighborIndex;
 
+/// Source points per parallel task of a pass: small enough to keep both
+/// threads busy on a cloud of tens of thousands of points.
+const QUERIES_PER_TASK: usize = 4096;
+
 /// The target of a registration: its search index, its positions and the
 /// centre of the working frame.
 pub(crate) struct Target<'a> {
@@ -83,7 +87,10 @@ impl<S> Pass<S> {
 ///
 /// A source point's correspondence is the target point nearest to it (as
 /// the neighbour search measures, ties by index) among those within
-/// `distance` (inclusive).
+/// `distance` (inclusive). The moved points are visited in the order of the
+/// target's grid cells they fall in, so that consecutive queries share
+/// their cells' blocks; the sums follow that order, which depends only on
+/// the inputs.
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `point` when a moved point is
@@ -95,21 +102,26 @@ pub(crate) fn pass<S: Sums>(
     distance: f64,
     empty: impl Fn() -> S + Sync,
 ) -> Result<Pass<S>> {
-    let units = parallel::map_chunks(source, |_, unit| {
+    let moved = parallel::map_collect(source, |point| motion.transform_point(&point.cast::<f64>()));
+    let order = target.index.query_order(&moved);
+    let tasks = parallel::ranges(order.len(), QUERIES_PER_TASK);
+    let units = parallel::map_parts(tasks, |_, task| {
         let mut buffers = ClosestScratch::default();
         let mut found = Pass {
             count: 0,
             squared_sum: 0.0,
             sums: empty(),
         };
-        for point in unit {
-            let moved = motion.transform_point(&point.cast::<f64>());
+        for &index in &order[task] {
+            let moved = moved[index as usize];
             if let Some(neighbor) = target.index.nearest_within(moved, distance, &mut buffers)? {
                 let at = neighbor.index as usize;
                 let paired = target.positions[at].coords.cast::<f64>();
                 found.count += 1;
                 found.squared_sum += (moved.coords - paired).norm_squared();
-                found.sums.add(moved.coords - target.origin, paired - target.origin, at);
+                found
+                    .sums
+                    .add(moved.coords - target.origin, paired - target.origin, at);
             }
         }
         Ok(found)

@@ -174,7 +174,11 @@ impl PointCloud {
     /// assert!(error.rotation.angle() < 1e-3 && error.translation.vector.norm() < 0.5);
     /// # Ok::<(), vitreous::Error>(())
     /// ```
-    pub fn register_point_to_point(&self, target: &PointCloud, icp: &PointToPointIcp) -> Result<Registration> {
+    pub fn register_point_to_point(
+        &self,
+        target: &PointCloud,
+        icp: &PointToPointIcp,
+    ) -> Result<Registration> {
         let criteria = icp.criteria()?;
         let target = Target::new(target)?;
         point_to_point_on(&target, self, icp, &criteria)
@@ -248,13 +252,17 @@ impl Criteria {
         let close = |old: f64, new: f64, relative: f64, floor: f64| {
             (new - old).abs() <= (relative * old.abs()).max(floor)
         };
-        close(before.fitness(source_len), after.fitness(source_len), self.relative_fitness, 0.0)
-            && close(
-                before.inlier_rmse(),
-                after.inlier_rmse(),
-                self.relative_rmse,
-                RMSE_ROUNDING * self.distance,
-            )
+        close(
+            before.fitness(source_len),
+            after.fitness(source_len),
+            self.relative_fitness,
+            0.0,
+        ) && close(
+            before.inlier_rmse(),
+            after.inlier_rmse(),
+            self.relative_rmse,
+            RMSE_ROUNDING * self.distance,
+        )
     }
 }
 
@@ -280,7 +288,8 @@ pub(crate) fn iterate<S: Sums>(
         return Err(Error::EmptyCloud { operation: method });
     }
     crate::cloud::compaction::check_finite(positions)?;
-    let to_frame = Similarity3::from_parts((-target.origin).into(), nalgebra::UnitQuaternion::identity(), 1.0);
+    let to_frame =
+        Similarity3::from_parts((-target.origin).into(), nalgebra::UnitQuaternion::identity(), 1.0);
     let from_frame = to_frame.inverse();
     let mut motion = initial;
     let mut current = pass(target, positions, &motion.similarity(), criteria.distance, &empty)?;

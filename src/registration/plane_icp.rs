@@ -312,7 +312,11 @@ impl PointCloud {
     /// assert!(error.rotation.angle() < 1e-3 && error.translation.vector.norm() < 0.5);
     /// # Ok::<(), vitreous::Error>(())
     /// ```
-    pub fn register_point_to_plane(&self, target: &PointCloud, icp: &PointToPlaneIcp) -> Result<Registration> {
+    pub fn register_point_to_plane(
+        &self,
+        target: &PointCloud,
+        icp: &PointToPlaneIcp,
+    ) -> Result<Registration> {
         let criteria = Criteria::checked(
             icp.max_iterations,
             icp.max_correspondence_distance,

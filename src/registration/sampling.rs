@@ -44,11 +44,17 @@ impl Axis {
         }
         let span = (max - min) / step;
         let whole = (span + 1e-9).floor();
-        let count = if inclusive || whole < span - 1e-9 { whole + 1.0 } else { whole };
+        let count = if inclusive || whole < span - 1e-9 {
+            whole + 1.0
+        } else {
+            whole
+        };
         if count > MAX_SAMPLES_PER_AXIS as f64 {
             return Err(Error::parameter(
                 names[2],
-                format!("gives {count} samples from {min} to {max}; at most {MAX_SAMPLES_PER_AXIS} are allowed"),
+                format!(
+                    "gives {count} samples from {min} to {max}; at most {MAX_SAMPLES_PER_AXIS} are allowed"
+                ),
             ));
         }
         Ok(Axis {
@@ -242,9 +248,21 @@ impl TranslationSampling {
 
     fn axes(&self) -> Result<[Axis; 3]> {
         Ok([
-            Axis::new(["x_min", "x_max", "step_size"], [self.x_min, self.x_max, self.step_size], true)?,
-            Axis::new(["y_min", "y_max", "step_size"], [self.y_min, self.y_max, self.step_size], true)?,
-            Axis::new(["z_min", "z_max", "step_size"], [self.z_min, self.z_max, self.step_size], true)?,
+            Axis::new(
+                ["x_min", "x_max", "step_size"],
+                [self.x_min, self.x_max, self.step_size],
+                true,
+            )?,
+            Axis::new(
+                ["y_min", "y_max", "step_size"],
+                [self.y_min, self.y_max, self.step_size],
+                true,
+            )?,
+            Axis::new(
+                ["z_min", "z_max", "step_size"],
+                [self.z_min, self.z_max, self.step_size],
+                true,
+            )?,
         ])
     }
 }
@@ -275,18 +293,33 @@ impl PointCloud {
     /// assert!((fit.transformation.isometry().inverse() * turn).rotation.angle() < 1e-6);
     /// # Ok::<(), vitreous::Error>(())
     /// ```
-    pub fn register_by_rotation_sampling(&self, target: &PointCloud, sampling: &RotationSampling) -> Result<Registration> {
+    pub fn register_by_rotation_sampling(
+        &self,
+        target: &PointCloud,
+        sampling: &RotationSampling,
+    ) -> Result<Registration> {
         let [x, y, z] = sampling.axes()?;
         let initial = sampling.icp.initial_transformation_matrix;
         let centre = initial.apply(self.centroid()?).coords;
         let start = |at: usize| {
-            let angles = [x.value(at / (y.count * z.count)), y.value(at / z.count % y.count), z.value(at % z.count)]
-                .map(f64::to_radians);
+            let angles = [
+                x.value(at / (y.count * z.count)),
+                y.value(at / z.count % y.count),
+                z.value(at % z.count),
+            ]
+            .map(f64::to_radians);
             let turn = UnitQuaternion::from_euler_angles(angles[0], angles[1], angles[2]);
             let about_centre = Isometry3::from_parts(Translation3::from(centre - turn * centre), turn);
             Motion::Rigid(about_centre).after(&initial)
         };
-        search(self, target, &sampling.icp, sampling.early_stop_fitness_score, x.count * y.count * z.count, start)
+        search(
+            self,
+            target,
+            &sampling.icp,
+            sampling.early_stop_fitness_score,
+            x.count * y.count * z.count,
+            start,
+        )
     }
 
     /// The best point-to-point ICP fit of this (source) cloud onto
@@ -315,10 +348,25 @@ impl PointCloud {
         let [x, y, z] = sampling.axes()?;
         let initial = sampling.icp.initial_transformation_matrix;
         let start = |at: usize| {
-            let shift = Vector3::new(x.value(at / (y.count * z.count)), y.value(at / z.count % y.count), z.value(at % z.count));
-            Motion::Rigid(Isometry3::from_parts(Translation3::from(shift), UnitQuaternion::identity())).after(&initial)
+            let shift = Vector3::new(
+                x.value(at / (y.count * z.count)),
+                y.value(at / z.count % y.count),
+                z.value(at % z.count),
+            );
+            Motion::Rigid(Isometry3::from_parts(
+                Translation3::from(shift),
+                UnitQuaternion::identity(),
+            ))
+            .after(&initial)
         };
-        search(self, target, &sampling.icp, sampling.early_stop_fitness_score, x.count * y.count * z.count, start)
+        search(
+            self,
+            target,
+            &sampling.icp,
+            sampling.early_stop_fitness_score,
+            x.count * y.count * z.count,
+            start,
+        )
     }
 }
 

@@ -10,6 +10,7 @@ mod neighborhoods;
 mod oriented;
 mod pipeline;
 mod plane;
+mod registration;
 
 pub use camera::{
     convert_depth_image_to_point_cloud, filter_point_cloud_using_mask,
@@ -39,4 +40,10 @@ pub use plane::{
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     project_point_cloud_to_plane, project_point_cloud_to_plane_defined_by_point_normal,
     segment_point_cloud_using_plane,
+};
+pub use registration::{
+    register_point_clouds_using_centroid_translation,
+    register_point_clouds_using_cuboid_translation_sampler_icp,
+    register_point_clouds_using_point_to_plane_icp, register_point_clouds_using_point_to_point_icp,
+    register_point_clouds_using_rotation_sampler_icp,
 };
