@@ -98,17 +98,23 @@ impl<'a> PlaneSums<'a> {
 
     /// The motion minimising `Σ w ((R p + t - q) · n)²` to first order in
     /// the rotation angles, `R = Rz(γ) Ry(β) Rx(α)` as Open3D composes it,
-    /// in the frame the pairs were summed in. Directions the pairs leave
-    /// free (a flat target's slide within its plane) are left unmoved: the
-    /// least-norm solution, singular values below `1e-12` of the largest
-    /// taken as zero.
+    /// in the frame the pairs were summed in, by Cholesky's factorisation of
+    /// the normal equations. When they are singular, directions the pairs
+    /// leave free (a flat target's slide within its plane) are left
+    /// unmoved: the least-norm solution, singular values below `1e-12` of
+    /// the largest taken as zero.
     pub(crate) fn linearised_step(&self) -> Option<Similarity3<f64>> {
-        let svd = self.normal_matrix.svd(true, true);
-        let largest = svd.singular_values.max();
-        if !(largest > 0.0 && largest.is_finite()) {
-            return None;
-        }
-        let x = svd.solve(&self.right_side, largest * 1e-12).ok()?;
+        let x = match self.normal_matrix.cholesky() {
+            Some(cholesky) => cholesky.solve(&self.right_side),
+            None => {
+                let svd = self.normal_matrix.svd(true, true);
+                let largest = svd.singular_values.max();
+                if !(largest > 0.0 && largest.is_finite()) {
+                    return None;
+                }
+                svd.solve(&self.right_side, largest * 1e-12).ok()?
+            }
+        };
         let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(x[0], x[1], x[2]));
         Some(Similarity3::from_parts(
             Translation3::new(x[3], x[4], x[5]),
