@@ -153,8 +153,8 @@ proptest! {
         let initial = Motion::Scaled(start);
         let found = source_cloud.centroid_translation_to(&target_cloud, initial).unwrap();
         let mean = |points: &[Point3<f32>]| points.iter().map(|p| p.coords.cast::<f64>()).sum::<Vector3<f64>>() / points.len() as f64;
-        let landed = found.apply(Point3::from(mean(&source)));
-        prop_assert!((landed.coords - mean(&target)).norm() < 1e-9 * 1000.0);
+        let arrived = found.apply(Point3::from(mean(&source)));
+        prop_assert!((arrived.coords - mean(&target)).norm() < 1e-9 * 1000.0);
         // The linear part is the initial one: only a translation was added.
         let linear = |m: nalgebra::Matrix4<f64>| m.fixed_view::<3, 3>(0, 0).into_owned();
         prop_assert!((linear(found.matrix()) - linear(start.to_homogeneous())).amax() < 1e-12);

@@ -17,6 +17,7 @@ mod features;
 mod geometry;
 mod neighborhoods;
 mod plane;
+mod registration;
 
 use vitreous::{PointCloud, Result};
 
@@ -138,6 +139,7 @@ fn entries() -> impl Iterator<Item = &'static Entry> {
         .chain(camera::ENTRIES)
         .chain(neighborhoods::ENTRIES)
         .chain(features::ENTRIES)
+        .chain(registration::ENTRIES)
 }
 
 fn list_entries(unknown: &str) {

@@ -302,12 +302,7 @@ impl PointCloud {
         let initial = sampling.icp.initial_transformation_matrix;
         let centre = initial.apply(self.centroid()?).coords;
         let start = |at: usize| {
-            let angles = [
-                x.value(at / (y.count * z.count)),
-                y.value(at / z.count % y.count),
-                z.value(at % z.count),
-            ]
-            .map(f64::to_radians);
+            let angles = grid_point([x, y, z], at).map(f64::to_radians);
             let turn = UnitQuaternion::from_euler_angles(angles[0], angles[1], angles[2]);
             let about_centre = Isometry3::from_parts(Translation3::from(centre - turn * centre), turn);
             Motion::Rigid(about_centre).after(&initial)
@@ -348,11 +343,7 @@ impl PointCloud {
         let [x, y, z] = sampling.axes()?;
         let initial = sampling.icp.initial_transformation_matrix;
         let start = |at: usize| {
-            let shift = Vector3::new(
-                x.value(at / (y.count * z.count)),
-                y.value(at / z.count % y.count),
-                z.value(at % z.count),
-            );
+            let shift = Vector3::from(grid_point([x, y, z], at));
             Motion::Rigid(Isometry3::from_parts(
                 Translation3::from(shift),
                 UnitQuaternion::identity(),
@@ -368,6 +359,15 @@ impl PointCloud {
             start,
         )
     }
+}
+
+/// The grid point at `at` in grid order: x outermost, z innermost.
+fn grid_point([x, y, z]: [Axis; 3], at: usize) -> [f64; 3] {
+    [
+        x.value(at / (y.count * z.count)),
+        y.value(at / z.count % y.count),
+        z.value(at % z.count),
+    ]
 }
 
 /// ICP from `start(0)`, ..., `start(count - 1)` in waves of [`WAVE`]: the

@@ -43,6 +43,19 @@ fn or_identity(fit: Result<Registration>, min_fitness_score: f64) -> Result<Rows
     }
 }
 
+/// The point-to-point ICP of the SDK's parameters.
+fn point_to_point(
+    initial_transformation_matrix: Rows,
+    max_iterations: usize,
+    max_correspondence_distance: f64,
+    estimate_scaling: bool,
+) -> Result<PointToPointIcp> {
+    Ok(PointToPointIcp::new(max_correspondence_distance)
+        .initial_transformation_matrix(Motion::from_rows(initial_transformation_matrix)?)
+        .max_iterations(max_iterations)
+        .estimate_scaling(estimate_scaling))
+}
+
 /// The motion `initial_transformation_matrix` followed by the translation
 /// taking the moved source centroid onto the target's (f64 centroids): the
 /// whole motion, where the SDK leaves unsaid whether the initial matrix is
@@ -104,10 +117,12 @@ pub fn register_point_clouds_using_point_to_point_icp(
     min_fitness_score: f64,
 ) -> Result<Rows> {
     check_min_fitness(min_fitness_score)?;
-    let icp = PointToPointIcp::new(max_correspondence_distance)
-        .initial_transformation_matrix(Motion::from_rows(initial_transformation_matrix)?)
-        .max_iterations(max_iterations)
-        .estimate_scaling(estimate_scaling);
+    let icp = point_to_point(
+        initial_transformation_matrix,
+        max_iterations,
+        max_correspondence_distance,
+        estimate_scaling,
+    )?;
     or_identity(
         source_point_cloud.register_point_to_point(target_point_cloud, &icp),
         min_fitness_score,
@@ -216,10 +231,12 @@ pub fn register_point_clouds_using_rotation_sampler_icp(
     estimate_scaling: bool,
 ) -> Result<Rows> {
     check_min_fitness(min_fitness_score)?;
-    let icp = PointToPointIcp::new(max_correspondence_distance)
-        .initial_transformation_matrix(Motion::from_rows(initial_transformation_matrix)?)
-        .max_iterations(max_iterations)
-        .estimate_scaling(estimate_scaling);
+    let icp = point_to_point(
+        initial_transformation_matrix,
+        max_iterations,
+        max_correspondence_distance,
+        estimate_scaling,
+    )?;
     let sampling = RotationSampling::new(max_correspondence_distance)
         .icp(icp)
         .x_step_size_deg(x_step_size_deg)
@@ -282,10 +299,12 @@ pub fn register_point_clouds_using_cuboid_translation_sampler_icp(
     estimate_scaling: bool,
 ) -> Result<Rows> {
     check_min_fitness(min_fitness_score)?;
-    let icp = PointToPointIcp::new(max_correspondence_distance)
-        .initial_transformation_matrix(Motion::from_rows(initial_transformation_matrix)?)
-        .max_iterations(max_iterations)
-        .estimate_scaling(estimate_scaling);
+    let icp = point_to_point(
+        initial_transformation_matrix,
+        max_iterations,
+        max_correspondence_distance,
+        estimate_scaling,
+    )?;
     let sampling = TranslationSampling::new(max_correspondence_distance)
         .icp(icp)
         .step_size(step_size)

@@ -121,7 +121,7 @@ fn plane_step(
         None => {
             let svd = a.svd(true, true);
             let largest = svd.singular_values.max();
-            if !(largest > 0.0) {
+            if largest.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return None;
             }
             svd.solve(&b, largest * 1e-12).ok()?
