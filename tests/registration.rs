@@ -88,6 +88,7 @@ proptest! {
         match source_cloud.register_point_to_point(&target_cloud, &icp_settings) {
             Ok(fit) => {
                 let reference = icp(&target, &source, Similarity3::identity(), distance, iterations, &Objective::Point { with_scale });
+                prop_assume!(reference.well_posed);
                 prop_assert_eq!(fit.correspondences, reference.correspondences);
                 prop_assert_eq!(fit.iterations, reference.iterations);
                 assert_close(&fit.transformation.similarity(), &reference.motion, f64::from(offset));
@@ -131,6 +132,7 @@ proptest! {
         match PointCloud::new(source.clone()).register_point_to_plane(&target_cloud, &settings) {
             Ok(fit) => {
                 let reference = icp(&target, &source, Similarity3::identity(), distance, iterations, &Objective::Plane { normals: &normals, kernel });
+                prop_assume!(reference.well_posed);
                 prop_assert_eq!(fit.correspondences, reference.correspondences);
                 prop_assert_eq!(fit.iterations, reference.iterations);
                 assert_close(&fit.transformation.similarity(), &reference.motion, 1.0);

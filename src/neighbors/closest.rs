@@ -88,11 +88,11 @@ fn key_of(neighbor: Neighbor) -> u64 {
 }
 
 /// Reusable buffers of one task's nearest-within queries: the runs of one
-/// block of each width, since consecutive queries that need different
+/// block of each width (the own cell's too), since consecutive queries that need different
 /// widths would otherwise gather each block again.
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
-    blocks: [Scratch; MAX_BLOCK_RADIUS as usize],
+    blocks: [Scratch; MAX_BLOCK_RADIUS as usize + 1],
     /// Each run's smallest squared distance, for the tie-break.
     minima: Vec<f32>,
     found: Vec<Neighbor>,
@@ -138,22 +138,23 @@ impl NeighborIndex<'_> {
     }
 
     /// The smallest sort key within the squared distance `threshold` of
-    /// `query`, from blocks of 1 cell up to [`MAX_BLOCK_RADIUS`] around the
-    /// query's (`Some(None)` when a block shows there is none); `None` when
-    /// no block settles it. A block settles it when its nearest is surely
-    /// nearer than any point outside it, or when it holds the whole ball.
-    /// One running minimum, no list: a correspondence needs one neighbour.
+    /// `query`, from the query's own cell, then blocks of 1 cell up to
+    /// [`MAX_BLOCK_RADIUS`] around it (`Some(None)` when a block shows there
+    /// is none); `None` when no block settles it. A block settles it when
+    /// its nearest is surely nearer than any point outside it, or when it
+    /// holds the whole ball. One running minimum, no list: a correspondence
+    /// needs one neighbour, which its own cell often settles alone.
     fn nearest_in_blocks(
         &self,
         query: [f32; 3],
         threshold: f32,
-        blocks: &mut [Scratch; MAX_BLOCK_RADIUS as usize],
+        blocks: &mut [Scratch; MAX_BLOCK_RADIUS as usize + 1],
         minima: &mut Vec<f32>,
     ) -> Option<Option<u64>> {
         let cell = self.grid.cell_of(query);
         let [xs, ys, zs] = self.grid.columns();
         let ids = self.grid.ids();
-        for (block, scratch) in (1..=MAX_BLOCK_RADIUS).zip(blocks.iter_mut()) {
+        for (block, scratch) in (0..=MAX_BLOCK_RADIUS).zip(blocks.iter_mut()) {
             scratch.gather_runs(&self.grid, cell, block);
             let nearest = simd::dispatch(BlockMinimum {
                 columns: [xs, ys, zs],
@@ -239,13 +240,17 @@ mod tests {
                 prop::collection::vec(prop::array::uniform3(-10.0f32..10.0), 1..300),
                 prop::collection::vec(prop::array::uniform3((-8i32..8).prop_map(|v| v as f32 * 0.5)), 1..300),
             ],
-            queries in prop::collection::vec(prop::array::uniform3(-30.0f64..30.0), 1..20),
+            queries in prop::collection::vec(prop::array::uniform3(-12.0f64..12.0), 1..60),
             radius in prop_oneof![0.01f64..1.0, 1.0f64..50.0],
         ) {
             let cloud = PointCloud::from(points.clone());
             let index = NeighborIndex::new(&cloud).unwrap();
             let mut buffers = ClosestScratch::default();
-            for query in queries {
+            // In the order registration visits them too, where the blocks'
+            // row cursors move only forward.
+            let points: Vec<Point3<f64>> = queries.iter().map(|&q| q.into()).collect();
+            let order = index.query_order(&points);
+            for query in queries.iter().copied().chain(order.iter().map(|&i| queries[i as usize])) {
                 let found = index.nearest_within(query.into(), radius, &mut buffers).unwrap();
                 let listed = index.within_radius(query, radius).unwrap();
                 prop_assert_eq!(found, listed.first().copied());

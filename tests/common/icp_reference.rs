@@ -16,6 +16,10 @@ pub struct ReferenceFit {
     pub correspondences: usize,
     pub rmse: f64,
     pub iterations: usize,
+    /// Whether every step had one answer: pairs spanning a plane at least
+    /// for point-to-point (else the rotation about their line is free and
+    /// rounding picks it), a non-singular system for point-to-plane.
+    pub well_posed: bool,
 }
 
 /// The step kind.
@@ -65,7 +69,11 @@ fn pairs(
     found
 }
 
-fn umeyama(moved: &[Vector3<f64>], paired: &[Vector3<f64>], with_scale: bool) -> Option<Similarity3<f64>> {
+fn umeyama(
+    moved: &[Vector3<f64>],
+    paired: &[Vector3<f64>],
+    with_scale: bool,
+) -> Option<(Similarity3<f64>, bool)> {
     let n = moved.len() as f64;
     if moved.len() < 3 {
         return None;
@@ -81,6 +89,9 @@ fn umeyama(moved: &[Vector3<f64>], paired: &[Vector3<f64>], with_scale: bool) ->
     covariance /= n;
     variance /= n;
     let svd = covariance.svd(true, true);
+    let mut sorted = svd.singular_values;
+    sorted.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
+    let well_posed = sorted[1] > 1e-6 * sorted[0];
     let (u, v_t) = (svd.u?, svd.v_t?);
     let mut signs = Vector3::new(1.0, 1.0, 1.0);
     if u.determinant() * v_t.determinant() < 0.0 {
@@ -93,11 +104,8 @@ fn umeyama(moved: &[Vector3<f64>], paired: &[Vector3<f64>], with_scale: bool) ->
         1.0
     };
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation));
-    Some(Similarity3::from_parts(
-        (mean_q - scale * (rotation * mean_p)).into(),
-        rotation,
-        scale,
-    ))
+    let motion = Similarity3::from_parts((mean_q - scale * (rotation * mean_p)).into(), rotation, scale);
+    Some((motion, well_posed))
 }
 
 fn plane_step(
@@ -105,7 +113,7 @@ fn plane_step(
     paired: &[Vector3<f64>],
     normals: &[Vector3<f64>],
     kernel: Option<(RobustKernel, f64)>,
-) -> Option<Similarity3<f64>> {
+) -> Option<(Similarity3<f64>, bool)> {
     let mut a = Matrix6::zeros();
     let mut b = Vector6::zeros();
     for ((p, q), n) in moved.iter().zip(paired).zip(normals) {
@@ -116,6 +124,7 @@ fn plane_step(
         a += w * row * row.transpose();
         b -= w * r * row;
     }
+    let well_posed = a.cholesky().is_some();
     let x = match a.cholesky() {
         Some(cholesky) => cholesky.solve(&b),
         None => {
@@ -128,11 +137,8 @@ fn plane_step(
         }
     };
     let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_euler_angles(x[0], x[1], x[2]));
-    Some(Similarity3::from_parts(
-        Translation3::new(x[3], x[4], x[5]),
-        rotation,
-        1.0,
-    ))
+    let motion = Similarity3::from_parts(Translation3::new(x[3], x[4], x[5]), rotation, 1.0);
+    Some((motion, well_posed))
 }
 
 /// ICP of `source` onto `target` from `start`, as the crate defines it.
@@ -167,6 +173,7 @@ pub fn icp(
     let mut motion = start;
     let (mut found, mut rmse) = measure(&motion);
     let mut iterations = 0;
+    let mut well_posed = true;
     while iterations < max_iterations {
         let moved: Vec<_> = found
             .iter()
@@ -183,7 +190,8 @@ pub fn icp(
                 plane_step(&moved, &paired, &normals, *kernel)
             }
         };
-        let Some(step) = step else { break };
+        let Some((step, posed)) = step else { break };
+        well_posed &= posed;
         let to_frame = Similarity3::from_parts((-origin).into(), UnitQuaternion::identity(), 1.0);
         motion = to_frame.inverse() * step * to_frame * motion;
         let (next, next_rmse) = measure(&motion);
@@ -200,5 +208,6 @@ pub fn icp(
         correspondences: found.len(),
         rmse,
         iterations,
+        well_posed,
     }
 }
