@@ -11,7 +11,7 @@ use crate::features::pair::{BINS, Histogram, LENGTH, Oriented, SUB_HISTOGRAM_SUM
 use crate::neighbors::batch::Neighborhood;
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::{Neighbor, QuerySelf};
-use crate::normals::{NormalEstimation, normal_estimates_on};
+use crate::normals::{NormalEstimation, given_or_estimated, sdk_estimation};
 
 /// The neighbourhoods of [`PointCloud::fpfh_features`], with the SDK's
 /// names and defaults (in the cloud's units, which the SDK's defaults
@@ -115,28 +115,18 @@ impl Fpfh {
         self
     }
 
-    fn check(&self) -> Result<()> {
-        crate::check::positive("normal_radius", self.normal_radius)?;
+    /// Checks the parameters, giving the normal estimation for a cloud
+    /// without normals.
+    fn checked_estimation(&self) -> Result<NormalEstimation> {
+        let estimation = sdk_estimation(
+            ("normal_radius", self.normal_radius),
+            ("normal_max_neighbors", self.normal_max_neighbors),
+        )?;
         crate::check::positive("feature_radius", self.feature_radius)?;
-        if self.normal_max_neighbors < 3 {
-            return Err(Error::parameter(
-                "normal_max_neighbors",
-                format!(
-                    "must be at least 3 (a plane needs 3 points), got {}",
-                    self.normal_max_neighbors
-                ),
-            ));
-        }
         if self.feature_max_neighbors == 0 {
             return Err(Error::parameter("feature_max_neighbors", "must be > 0, got 0"));
         }
-        Ok(())
-    }
-
-    fn normal_estimation(&self) -> NormalEstimation {
-        NormalEstimation::new()
-            .max_neighbors(self.normal_max_neighbors)
-            .search_radius(Some(self.normal_radius))
+        Ok(estimation)
     }
 }
 
@@ -175,20 +165,9 @@ impl PointCloud {
     /// # Ok::<(), vitreous::Error>(())
     /// ```
     pub fn fpfh_features(&self, fpfh: &Fpfh) -> Result<Descriptors> {
-        fpfh.check()?;
+        let estimation = fpfh.checked_estimation()?;
         let index = NeighborIndex::new(self)?;
-        let estimated;
-        let normals = match self.normals() {
-            Some(normals) => {
-                crate::kernel::finite::check_finite_normals("point_cloud", normals)?;
-                normals
-            }
-            None => {
-                let estimation = fpfh.normal_estimation();
-                estimated = normal_estimates_on(&index, self.positions(), &estimation)?.into_normals();
-                &estimated
-            }
-        };
+        let normals = given_or_estimated(self, &index, &estimation, "point_cloud")?;
         if fpfh.feature_max_neighbors == 1 {
             return Descriptors::new(LENGTH, vec![0.0; LENGTH * self.len()]);
         }

@@ -2,15 +2,15 @@
 //! the correspondences of registration: one answer per query, found without
 //! a list, and no search at all for a query whose ball misses the cloud.
 
+use std::ops::Range;
+
 use nalgebra::Point3;
 
 use crate::error::Result;
-use std::ops::Range;
-
 use crate::kernel::{parallel, simd};
 use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
 use crate::neighbors::lists::Neighbor;
-use crate::neighbors::ranking::{Scratch, neighbor_of};
+use crate::neighbors::ranking::{Scratch, key_of, neighbor_of};
 use crate::neighbors::search::{inside_distance, squared_limit};
 
 /// Lanes of the running minimum: wide enough for the compiler to keep
@@ -82,14 +82,9 @@ fn run_minimum(columns: [&[f32]; 3], query: [f32; 3]) -> f32 {
     minimum
 }
 
-/// The sort key of `neighbor`, as [`crate::neighbors::ranking`] packs it.
-fn key_of(neighbor: Neighbor) -> u64 {
-    u64::from(neighbor.squared_distance.to_bits()) << 32 | u64::from(neighbor.index)
-}
-
 /// Reusable buffers of one task's nearest-within queries: the runs of one
-/// block of each width (the own cell's too), since consecutive queries that need different
-/// widths would otherwise gather each block again.
+/// block of each width (the own cell's too), since consecutive queries
+/// that need different widths would otherwise gather each block again.
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
     blocks: [Scratch; MAX_BLOCK_RADIUS as usize + 1],
@@ -114,10 +109,10 @@ impl NeighborIndex<'_> {
         buffers: &mut ClosestScratch,
     ) -> Result<Option<Neighbor>> {
         let query = self.query_point(point)?;
-        if self.squared_distance_to_grid(query) > radius * radius {
+        let limit = radius * radius;
+        if self.squared_distance_to_grid(query) > limit {
             return Ok(None);
         }
-        let limit = radius * radius;
         let threshold = (limit as f32).next_up();
         let ClosestScratch {
             blocks,
@@ -129,7 +124,9 @@ impl NeighborIndex<'_> {
             None => {
                 found.clear();
                 self.k_nearest_by_tree(query, None, 1, &mut blocks[0], found);
-                found.first().map(|neighbor| key_of(*neighbor))
+                found
+                    .first()
+                    .map(|neighbor| key_of(neighbor.squared_distance, neighbor.index))
             }
         };
         Ok(key
@@ -162,7 +159,7 @@ impl NeighborIndex<'_> {
                 query,
                 minima,
             });
-            let best = if nearest <= threshold {
+            let best = (nearest <= threshold).then(|| {
                 let lowest = scratch
                     .runs
                     .iter()
@@ -173,18 +170,15 @@ impl NeighborIndex<'_> {
                     .map(|at| ids[at])
                     .min()
                     .expect("the minimum was found among these points");
-                u64::from(nearest.to_bits()) << 32 | u64::from(lowest)
-            } else {
-                u64::MAX
-            };
-            let covers = self.grid.block_covers_grid(cell, block);
+                key_of(nearest, lowest)
+            });
+            // Settled when nothing outside the block can be nearer than its
+            // nearest, or, with none within the ball, when the ball lies inside.
+            let reach = if best.is_some() { nearest } else { threshold };
             let surely_inside =
                 squared_limit(inside_distance(query, &self.grid.block_faces(cell, block)).max(0.0));
-            if best != u64::MAX && (covers || f32::from_bits((best >> 32) as u32) <= surely_inside) {
-                return Some(Some(best));
-            }
-            if best == u64::MAX && (covers || threshold <= surely_inside) {
-                return Some(None);
+            if self.grid.block_covers_grid(cell, block) || reach <= surely_inside {
+                return Some(best);
             }
         }
         None

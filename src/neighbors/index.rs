@@ -232,6 +232,12 @@ impl<'a> NeighborIndex<'a> {
         Ok(())
     }
 
+    /// The f64 centroid of the indexed positions, which the search's
+    /// coordinates are centred on.
+    pub(crate) fn centroid(&self) -> Vector3<f64> {
+        self.centroid
+    }
+
     /// `point` in the index's centred frame.
     pub(super) fn query_point(&self, point: Point3<f64>) -> Result<[f32; 3]> {
         let centred = centre(&self.centroid, point);

@@ -41,7 +41,7 @@ pub(crate) fn push_keys(
         let squared = (dx * dx + dy * dy) + dz * dz;
         let index = layer.through.map_or(id, |through| through[id as usize]);
         if squared <= threshold && Some(index) != skip {
-            keys.push(u64::from(squared.to_bits()) << 32 | u64::from(index));
+            keys.push(key_of(squared, index));
         }
     }
 }
@@ -65,6 +65,14 @@ pub(crate) fn select_nearest(keys: &mut [u64], count: usize) {
         keys.select_nth_unstable(count - 1);
     }
     keys[..count].sort_unstable();
+}
+
+/// The sort key of a point at squared distance `squared` with index
+/// `index`: the distance's bits above the index, so integer order is
+/// nearest first and then lowest index.
+#[inline(always)]
+pub(crate) fn key_of(squared: f32, index: u32) -> u64 {
+    u64::from(squared.to_bits()) << 32 | u64::from(index)
 }
 
 /// The neighbour a sort key stands for.

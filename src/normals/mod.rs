@@ -11,6 +11,8 @@
 mod eigen;
 mod orient;
 
+use std::borrow::Cow;
+
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::cloud::PointCloud;
@@ -281,6 +283,45 @@ impl PointCloud {
     pub fn normal_estimates(&self, estimation: &NormalEstimation) -> Result<NormalEstimates> {
         estimation.check()?;
         normal_estimates_on(&NeighborIndex::new(self)?, self.positions(), estimation)
+    }
+}
+
+/// The normal estimation of a skill that estimates normals only when the
+/// cloud has none (the SDK's FPFH and registration skills): at most
+/// `max_neighbors` points within `radius`, towards the origin, each checked
+/// against the SDK name it is given with.
+pub(crate) fn sdk_estimation(
+    (radius_name, radius): (&'static str, f64),
+    (max_name, max_neighbors): (&'static str, usize),
+) -> Result<NormalEstimation> {
+    crate::check::positive(radius_name, radius)?;
+    if max_neighbors < 3 {
+        return Err(Error::parameter(
+            max_name,
+            format!("must be at least 3 (a plane needs 3 points), got {max_neighbors}"),
+        ));
+    }
+    Ok(NormalEstimation::new()
+        .max_neighbors(max_neighbors)
+        .search_radius(Some(radius)))
+}
+
+/// The normals of `cloud` (indexed by `index`) when it has them, checked
+/// finite (an error naming `name`), else estimated as `estimation` says.
+pub(crate) fn given_or_estimated<'c>(
+    cloud: &'c PointCloud,
+    index: &NeighborIndex<'_>,
+    estimation: &NormalEstimation,
+    name: &'static str,
+) -> Result<Cow<'c, [Vector3<f32>]>> {
+    match cloud.normals() {
+        Some(normals) => {
+            crate::kernel::finite::check_finite_normals(name, normals)?;
+            Ok(Cow::Borrowed(normals))
+        }
+        None => Ok(Cow::Owned(
+            normal_estimates_on(index, cloud.positions(), estimation)?.into_normals(),
+        )),
     }
 }
 

@@ -10,7 +10,7 @@
 
 use nalgebra::{Point3, Similarity3, Vector3};
 
-use crate::cloud::{PointCloud, mean_of};
+use crate::cloud::PointCloud;
 use crate::error::Result;
 use crate::kernel::parallel;
 use crate::neighbors::closest::ClosestScratch;
@@ -20,13 +20,11 @@ use crate::neighbors::index::NeighborIndex;
 /// threads busy on a cloud of tens of thousands of points.
 const QUERIES_PER_TASK: usize = 4096;
 
-/// The target of a registration: its search index, its positions and the
-/// centre of the working frame.
+/// The target of a registration: its search index and its positions. The
+/// index's centroid (the target's f64 mean) is the working frame's origin.
 pub(crate) struct Target<'a> {
     pub(crate) index: NeighborIndex<'a>,
     pub(crate) positions: &'a [Point3<f32>],
-    /// The target's f64 centroid: the working frame's origin.
-    pub(crate) origin: Vector3<f64>,
 }
 
 impl<'a> Target<'a> {
@@ -35,13 +33,15 @@ impl<'a> Target<'a> {
     /// # Errors
     /// As [`NeighborIndex::new`].
     pub(crate) fn new(cloud: &'a PointCloud) -> Result<Self> {
-        let index = NeighborIndex::new(cloud)?;
-        let positions = cloud.positions();
         Ok(Target {
-            index,
-            positions,
-            origin: mean_of(positions, |point| point.coords.cast::<f64>()),
+            index: NeighborIndex::new(cloud)?,
+            positions: cloud.positions(),
         })
+    }
+
+    /// The working frame's origin: the target's f64 centroid.
+    pub(crate) fn origin(&self) -> Vector3<f64> {
+        self.index.centroid()
     }
 }
 
@@ -65,6 +65,15 @@ pub(crate) struct Pass<S> {
 }
 
 impl<S> Pass<S> {
+    /// No correspondences yet, summing into `sums`.
+    fn empty(sums: S) -> Self {
+        Pass {
+            count: 0,
+            squared_sum: 0.0,
+            sums,
+        }
+    }
+
     /// Open3D's fitness: the fraction of the `source_len` source points
     /// with a correspondence.
     pub(crate) fn fitness(&self, source_len: usize) -> f64 {
@@ -104,14 +113,11 @@ pub(crate) fn pass<S: Sums>(
 ) -> Result<Pass<S>> {
     let moved = parallel::map_collect(source, |point| motion.transform_point(&point.cast::<f64>()));
     let order = target.index.query_order(&moved);
+    let origin = target.origin();
     let tasks = parallel::ranges(order.len(), QUERIES_PER_TASK);
     let units = parallel::map_parts(tasks, |_, task| {
         let mut buffers = ClosestScratch::default();
-        let mut found = Pass {
-            count: 0,
-            squared_sum: 0.0,
-            sums: empty(),
-        };
+        let mut found = Pass::empty(empty());
         for &index in &order[task] {
             let moved = moved[index as usize];
             if let Some(neighbor) = target.index.nearest_within(moved, distance, &mut buffers)? {
@@ -119,18 +125,12 @@ pub(crate) fn pass<S: Sums>(
                 let paired = target.positions[at].coords.cast::<f64>();
                 found.count += 1;
                 found.squared_sum += (moved.coords - paired).norm_squared();
-                found
-                    .sums
-                    .add(moved.coords - target.origin, paired - target.origin, at);
+                found.sums.add(moved.coords - origin, paired - origin, at);
             }
         }
         Ok(found)
     });
-    let mut total = Pass {
-        count: 0,
-        squared_sum: 0.0,
-        sums: empty(),
-    };
+    let mut total = Pass::empty(empty());
     for unit in units {
         let unit = unit?;
         total.count += unit.count;

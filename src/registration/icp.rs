@@ -288,8 +288,11 @@ pub(crate) fn iterate<S: Sums>(
         return Err(Error::EmptyCloud { operation: method });
     }
     crate::cloud::compaction::check_finite(positions)?;
-    let to_frame =
-        Similarity3::from_parts((-target.origin).into(), nalgebra::UnitQuaternion::identity(), 1.0);
+    let to_frame = Similarity3::from_parts(
+        (-target.origin()).into(),
+        nalgebra::UnitQuaternion::identity(),
+        1.0,
+    );
     let from_frame = to_frame.inverse();
     let mut motion = initial;
     let mut current = pass(target, positions, &motion.similarity(), criteria.distance, &empty)?;

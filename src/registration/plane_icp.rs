@@ -1,14 +1,10 @@
 //! Point-to-plane ICP ([`PointCloud::register_point_to_plane`] with
 //! [`PointToPlaneIcp`]) and its robust kernels ([`RobustKernel`]).
 
-use std::borrow::Cow;
-
-use nalgebra::Vector3;
-
 use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::normals::{NormalEstimation, normal_estimates_on};
+use crate::normals::{given_or_estimated, sdk_estimation};
 use crate::registration::Registration;
 use crate::registration::closed_form::PlaneSums;
 use crate::registration::correspondences::Target;
@@ -324,29 +320,12 @@ impl PointCloud {
             icp.relative_rmse,
         )?;
         let kernel = icp.kernel()?;
-        let estimation = NormalEstimation::new()
-            .max_neighbors(icp.normal_max_neighbors)
-            .search_radius(Some(icp.normal_search_radius));
-        check::positive("normal_search_radius", icp.normal_search_radius)?;
-        if icp.normal_max_neighbors < 3 {
-            return Err(Error::parameter(
-                "normal_max_neighbors",
-                format!(
-                    "must be at least 3 (a plane needs 3 points), got {}",
-                    icp.normal_max_neighbors
-                ),
-            ));
-        }
+        let estimation = sdk_estimation(
+            ("normal_search_radius", icp.normal_search_radius),
+            ("normal_max_neighbors", icp.normal_max_neighbors),
+        )?;
         let indexed = Target::new(target)?;
-        let normals: Cow<'_, [Vector3<f32>]> = match target.normals() {
-            Some(normals) => {
-                crate::kernel::finite::check_finite_normals("target_point_cloud", normals)?;
-                Cow::Borrowed(normals)
-            }
-            None => Cow::Owned(
-                normal_estimates_on(&indexed.index, target.positions(), &estimation)?.into_normals(),
-            ),
-        };
+        let normals = given_or_estimated(target, &indexed.index, &estimation, "target_point_cloud")?;
         iterate(
             "point-to-plane ICP",
             &indexed,

@@ -11,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::kernel::parallel;
 use crate::registration::Registration;
 use crate::registration::correspondences::Target;
-use crate::registration::icp::{Criteria, PointToPointIcp, point_to_point_on};
+use crate::registration::icp::{PointToPointIcp, point_to_point_on};
 use crate::registration::motion::Motion;
 
 /// Starts run in parallel at a time, then judged in grid order: a fixed
@@ -388,7 +388,7 @@ fn search(
             format!("must be in [0, 1], got {early_stop}"),
         ));
     }
-    let criteria: Criteria = icp.criteria()?;
+    let criteria = icp.criteria()?;
     let indexed = Target::new(target)?;
     if source.is_empty() {
         return Err(Error::EmptyCloud {
