@@ -63,6 +63,8 @@
 //! | registration | [`register_point_clouds_using_point_to_plane_icp`] | [`PointCloud::register_point_to_plane`] with [`PointToPlaneIcp`] and [`RobustKernel`] |
 //! | registration | [`register_point_clouds_using_rotation_sampler_icp`] | [`PointCloud::register_by_rotation_sampling`] with [`RotationSampling`] |
 //! | registration | [`register_point_clouds_using_cuboid_translation_sampler_icp`] | [`PointCloud::register_by_translation_sampling`] with [`TranslationSampling`] |
+//! | registration | [`register_point_clouds_using_fast_global_registration`] | [`PointCloud::register_fast_global`] with [`FastGlobalRegistration`] |
+//! | registration | [`register_point_clouds_using_teaserplusplus`] | [`PointCloud::register_teaser`] with [`TeaserPlusPlus`], giving a [`TeaserRegistration`]; [`TeaserPlusPlus::solve`] on given correspondences |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
@@ -172,10 +174,14 @@ pub use normals::{NormalEstimates, NormalEstimation, NormalOrientation};
 pub use outliers::{OutlierRemoval, RadiusOutlierRemoval};
 pub use plane::{Plane, PlaneFit, PlaneSegmentation};
 pub use registration::Registration;
+pub use registration::fgr::FastGlobalRegistration;
 pub use registration::icp::PointToPointIcp;
 pub use registration::motion::Motion;
 pub use registration::plane_icp::{PointToPlaneIcp, RobustKernel};
 pub use registration::sampling::{RotationSampling, TranslationSampling};
+pub use registration::teaser::{
+    CorrespondenceFit, MAX_TEASER_CORRESPONDENCES, TeaserPlusPlus, TeaserRegistration,
+};
 pub use sdk::{
     PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
@@ -191,8 +197,9 @@ pub use sdk::{
     filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
     project_point_cloud_to_plane_defined_by_point_normal, register_point_clouds_using_centroid_translation,
     register_point_clouds_using_cuboid_translation_sampler_icp,
-    register_point_clouds_using_point_to_plane_icp, register_point_clouds_using_point_to_point_icp,
-    register_point_clouds_using_rotation_sampler_icp, scale_point_cloud, segment_point_cloud_using_color,
+    register_point_clouds_using_fast_global_registration, register_point_clouds_using_point_to_plane_icp,
+    register_point_clouds_using_point_to_point_icp, register_point_clouds_using_rotation_sampler_icp,
+    register_point_clouds_using_teaserplusplus, scale_point_cloud, segment_point_cloud_using_color,
     segment_point_cloud_using_plane, segment_point_cloud_using_vector_proximity, subtract_point_clouds,
 };
 pub use segment::Line;

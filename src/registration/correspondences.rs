@@ -55,6 +55,13 @@ pub(crate) trait Sums: Send + Sized {
     fn merge(&mut self, later: Self);
 }
 
+/// Nothing summed: a pass that only measures the fit.
+impl Sums for () {
+    fn add(&mut self, _moved: Vector3<f64>, _target: Vector3<f64>, _at: usize) {}
+
+    fn merge(&mut self, _later: Self) {}
+}
+
 /// The result of a pass: how many source points found a target point, the
 /// sum of their squared distances (f64, from the f32 positions), and the
 /// step's sums.

@@ -13,13 +13,42 @@
 //! Every skill starts from an initial motion and returns the whole motion,
 //! the initial one included, as the SDK's callers compose it.
 
+/// Same-named setters for the options types, each with its doc example
+/// (every options type has a `new` of one `f64`).
+macro_rules! setters {
+    ($type:ident: $($field:ident: $kind:ty),*) => {
+        impl $type {
+            $(
+                #[doc = concat!("Sets [`", stringify!($type), "::", stringify!($field), "`].")]
+                ///
+                /// ```
+                #[doc = concat!("let options = vitreous::", stringify!($type), "::new(0.02);")]
+                #[doc = concat!("let value = options.", stringify!($field), ".clone();")]
+                #[doc = concat!("assert_eq!(options.", stringify!($field), "(value.clone()).", stringify!($field), ", value);")]
+                /// ```
+                #[must_use]
+                pub fn $field(mut self, $field: $kind) -> Self {
+                    self.$field = $field;
+                    self
+                }
+            )*
+        }
+    };
+}
+
 pub(crate) mod centroid;
 pub(crate) mod closed_form;
 pub(crate) mod correspondences;
+pub(crate) mod feature_pairs;
+pub(crate) mod fgr;
 pub(crate) mod icp;
+pub(crate) mod max_clique;
 pub(crate) mod motion;
 pub(crate) mod plane_icp;
+pub(crate) mod robust_rotation;
 pub(crate) mod sampling;
+pub(crate) mod teaser;
+pub(crate) mod truncated;
 
 use crate::registration::motion::Motion;
 

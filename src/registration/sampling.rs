@@ -150,27 +150,6 @@ pub struct TranslationSampling {
     pub early_stop_fitness_score: f64,
 }
 
-macro_rules! setters {
-    ($type:ident: $($field:ident: $kind:ty),*) => {
-        impl $type {
-            $(
-                #[doc = concat!("Sets [`", stringify!($type), "::", stringify!($field), "`].")]
-                ///
-                /// ```
-                #[doc = concat!("let sampling = vitreous::", stringify!($type), "::new(0.02);")]
-                #[doc = concat!("let value = sampling.", stringify!($field), ".clone();")]
-                #[doc = concat!("assert_eq!(sampling.", stringify!($field), "(value.clone()).", stringify!($field), ", value);")]
-                /// ```
-                #[must_use]
-                pub fn $field(mut self, $field: $kind) -> Self {
-                    self.$field = $field;
-                    self
-                }
-            )*
-        }
-    };
-}
-
 setters!(RotationSampling: icp: PointToPointIcp, x_step_size_deg: f64, y_step_size_deg: f64,
     z_step_size_deg: f64, x_min_deg: f64, x_max_deg: f64, y_min_deg: f64, y_max_deg: f64,
     z_min_deg: f64, z_max_deg: f64, early_stop_fitness_score: f64);

@@ -6,6 +6,7 @@
 mod camera;
 mod features;
 mod geometry;
+mod global_registration;
 mod neighborhoods;
 mod oriented;
 mod pipeline;
@@ -22,6 +23,9 @@ pub use geometry::{
     calculate_axis_aligned_bounding_box, filter_point_cloud_using_bounding_box,
     filter_point_cloud_using_pass_through_filter, filter_point_cloud_using_uniform_downsampling,
     scale_point_cloud, segment_point_cloud_using_color, segment_point_cloud_using_vector_proximity,
+};
+pub use global_registration::{
+    register_point_clouds_using_fast_global_registration, register_point_clouds_using_teaserplusplus,
 };
 pub use neighborhoods::{
     cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,

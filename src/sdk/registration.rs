@@ -11,7 +11,7 @@ use crate::registration::plane_icp::{PointToPlaneIcp, RobustKernel};
 use crate::registration::sampling::{RotationSampling, TranslationSampling};
 
 /// A 4x4 matrix row by row.
-type Rows = [[f64; 4]; 4];
+pub(super) type Rows = [[f64; 4]; 4];
 
 /// The identity, the SDK's answer when a fit is poor or impossible.
 const IDENTITY: Rows = [
@@ -22,7 +22,7 @@ const IDENTITY: Rows = [
 ];
 
 /// `min_fitness_score` must lie in `[0, 1]`, as the SDK checks.
-fn check_min_fitness(min_fitness_score: f64) -> Result<()> {
+pub(super) fn check_min_fitness(min_fitness_score: f64) -> Result<()> {
     if (0.0..=1.0).contains(&min_fitness_score) {
         Ok(())
     } else {
@@ -35,7 +35,7 @@ fn check_min_fitness(min_fitness_score: f64) -> Result<()> {
 
 /// The matrix of `fit`, or the identity when it is below `min_fitness_score`
 /// or no fit was possible: the SDK's fallback.
-fn or_identity(fit: Result<Registration>, min_fitness_score: f64) -> Result<Rows> {
+pub(super) fn or_identity(fit: Result<Registration>, min_fitness_score: f64) -> Result<Rows> {
     match fit {
         Ok(fit) if fit.fitness >= min_fitness_score => Ok(fit.rows()),
         Ok(_) | Err(Error::Registration { .. }) => Ok(IDENTITY),
