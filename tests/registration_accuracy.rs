@@ -13,46 +13,12 @@
 mod cases;
 mod common;
 
-use vitreous::{Motion, PointCloud, PointToPlaneIcp, PointToPointIcp};
-
-/// The scans, thinned to at most about 20,000 points (registration is
-/// judged on the geometry, not on the point count), positions only.
-fn scenes() -> Vec<(String, PointCloud)> {
-    let thinned = |cloud: PointCloud| {
-        let step = cloud.len().div_ceil(20_000).max(1);
-        PointCloud::new(cloud.every_nth(step).unwrap().positions().to_vec())
-    };
-    let mut scenes = Vec::new();
-    for name in [
-        "assimp/pond.0.ply",
-        "lidar/small_gicp_source.ply",
-        "lidar/small_gicp_target.ply",
-        "open3d/frag_115.ply",
-        "open3d/livingroom1_fragment_002.ply",
-        "pcl_table/table_remove_plane.ply",
-        "pcl_table/table_voxel_down.ply",
-        "stanford_bunny/bun000.ply",
-        "stanford_bunny/bun045.ply",
-        "stanford_bunny/bun_zipper.ply",
-        "stanford_bunny/bun_zipper_res4.ply",
-    ] {
-        if let Some(path) = common::shared_data(&format!("real/{name}")) {
-            scenes.push((
-                name.to_string(),
-                thinned(vitreous::io::load_point_cloud(path).unwrap()),
-            ));
-        }
-    }
-    for (name, cloud) in vitreous::synthetic::sample_scenes() {
-        scenes.push((name.to_string(), thinned(cloud)));
-    }
-    scenes
-}
+use vitreous::{Motion, PointToPlaneIcp, PointToPointIcp};
 
 #[test]
 fn icp_recovers_known_motions_of_every_scan() {
     let mut failures = Vec::new();
-    for (seed, (name, cloud)) in scenes().into_iter().enumerate() {
+    for (seed, (name, cloud)) in common::registration_scenes().into_iter().enumerate() {
         let case = cases::case(&cloud, &cases::STANDARD, seed as u64);
         let start = Motion::Rigid(cases::start_near(&case, 3.0, 0.02, seed as u64));
         // Coarse to fine, as ICP is used: pairs within 5% of the extent

@@ -49,8 +49,23 @@ pub(crate) fn squared_distance(a: &[f32], b: &[f32]) -> f64 {
 
 impl<'a> DescriptorTree<'a> {
     /// The tree over every row of `descriptors` (at most `u32::MAX` rows).
+    ///
+    /// Of identical rows only the lowest is kept, the one a query would
+    /// find among them: FPFH gives thousands of identical descriptors on a
+    /// flat patch, which would otherwise sit in one leaf that every query
+    /// near them scans in full, to break the ties.
     pub(crate) fn new(descriptors: &'a Descriptors) -> Self {
         let mut order: Vec<u32> = (0..descriptors.len() as u32).collect();
+        let compare = |a: &u32, b: &u32| {
+            let (a, b) = (descriptors.row(*a as usize), descriptors.row(*b as usize));
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| x.total_cmp(y))
+                .find(|order| order.is_ne())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        };
+        order.sort_unstable_by(|a, b| compare(a, b).then(a.cmp(b)));
+        order.dedup_by(|later, kept| compare(later, kept).is_eq());
         let len = order.len();
         let root = build(descriptors, &mut order, 0..len);
         DescriptorTree {

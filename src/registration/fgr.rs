@@ -16,6 +16,11 @@ use crate::registration::motion::Motion;
 
 const METHOD: &str = "fast global registration";
 
+/// The least final `mu` (normalised): a distance of 1e-12 of the clouds'
+/// reach, far below f32 resolution, so the count of steps stays bounded
+/// (about 330 with FGR's division factor).
+const SMALLEST_FINAL_MU: f64 = 1e-24;
+
 /// How [`PointCloud::register_fast_global`] runs FGR, with the SDK's names
 /// and defaults and FGR's own for what the SDK leaves out.
 ///
@@ -27,15 +32,21 @@ const METHOD: &str = "fast global registration";
 /// a point from its cloud's mean (1 with `use_absolute_scale`), and the
 /// motion found by graduated non-convexity with the Geman-McClure penalty
 /// `mu r^2 / (mu + r^2)`: `iteration_number` Gauss-Newton steps in f64 on
-/// the penalty's weights, `mu` starting at 1 (the normalised radius,
-/// squared) and divided by `division_factor` every 4 steps down to its
-/// final value. That final value is `max_correspondence_distance` squared
+/// the penalty's weights, `mu` starting at 1 (the normalised radius
+/// squared; with `use_absolute_scale`, 1 in the clouds' units, as FGR)
+/// and divided by `division_factor` every 4 steps down to its
+/// final value, then held. There are `iteration_number` steps, or more
+/// when `mu` needs more to reach its final value and be held for 4 steps:
+/// FGR stops at its count whether or not `mu` got there, which made the
+/// final scale, the one parameter the SDK exposes, change nothing on
+/// clouds a few hundred voxels across. That final value is `max_correspondence_distance` squared
 /// in the clouds' units (normalised), the residual at which a pair's weight
 /// falls to a quarter: the SDK calls the parameter "the maximum
 /// feature-space distance, in the point clouds' coordinate units", which
 /// cannot be both; this is the paper's scale, and the same distance
 /// measures the result's `fitness` and `inlier_rmse` (Open3D's). The result
-/// has `converged` when `mu` reached its final value within the steps.
+/// has `converged` unless a step met a singular system (all weights
+/// vanishing), which ends the steps.
 ///
 /// ```
 /// let fgr = vitreous::FastGlobalRegistration::new(0.02).iteration_number(100);
@@ -59,7 +70,7 @@ pub struct FastGlobalRegistration {
     /// The final scale of the penalty and the distance of the fit, in the
     /// clouds' units (finite, `> 0`).
     pub max_correspondence_distance: f64,
-    /// Gauss-Newton steps (`> 0`). Default 64, FGR's.
+    /// Gauss-Newton steps at least (`> 0`). Default 64, FGR's.
     pub iteration_number: usize,
     /// The division of `mu` every 4 steps (`> 1`). Default 1.4, FGR's.
     pub division_factor: f64,
@@ -108,6 +119,9 @@ impl FastGlobalRegistration {
         check::positive("max_correspondence_distance", self.max_correspondence_distance)?;
         if self.iteration_number == 0 {
             return Err(Error::parameter("iteration_number", "must be > 0, got 0"));
+        }
+        if self.maximum_tuple_count == 0 {
+            return Err(Error::parameter("maximum_tuple_count", "must be > 0, got 0"));
         }
         if !(self.division_factor.is_finite() && self.division_factor > 1.0) {
             return Err(Error::parameter(
@@ -187,11 +201,15 @@ impl PointCloud {
         let normalise = |points: Vec<Point3<f64>>, mean: Vector3<f64>| -> Vec<Vector3<f64>> {
             points.into_iter().map(|p| (p.coords - mean) / scale).collect()
         };
-        let (normalised, converged) = graduated(
+        let final_mu = (fgr.max_correspondence_distance / scale)
+            .powi(2)
+            .max(SMALLEST_FINAL_MU);
+        let (normalised, steps, converged) = graduated(
             &normalise(source_points, source_mean),
             &normalise(target_points, target_mean),
             fgr,
-            (fgr.max_correspondence_distance / scale).powi(2),
+            final_mu,
+            step_count(fgr, final_mu)?,
         );
         // q' = R p' + t' for p' = (p - ms) / s and q' = (q - mt) / s.
         let rotation = normalised.rotation;
@@ -206,10 +224,34 @@ impl PointCloud {
             fitness: measured.fitness(self.len()),
             inlier_rmse: measured.inlier_rmse(),
             correspondences: measured.count,
-            iterations: fgr.iteration_number,
+            iterations: steps,
             converged,
         })
     }
+}
+
+/// Steps at most, whatever the division factor.
+const MAX_STEPS: usize = 100_000;
+
+/// The steps of the optimisation: `iteration_number`, or enough for `mu`
+/// to fall to `final_mu` and be held for 4 steps.
+///
+/// # Errors
+/// [`Error::InvalidParameter`] naming `division_factor` when that would
+/// take more than 100,000 steps.
+fn step_count(fgr: &FastGlobalRegistration, final_mu: f64) -> Result<usize> {
+    let falls = ((1.0 / final_mu).ln() / fgr.division_factor.ln()).ceil().max(0.0);
+    let needed = 4.0 * (falls + 1.0);
+    if needed > MAX_STEPS as f64 {
+        return Err(Error::parameter(
+            "division_factor",
+            format!(
+                "{} would take {needed} steps to reach max_correspondence_distance; at most {MAX_STEPS}",
+                fgr.division_factor
+            ),
+        ));
+    }
+    Ok(fgr.iteration_number.max(needed as usize))
 }
 
 /// The f64 mean of `points` and the largest distance of one from it.
@@ -224,16 +266,19 @@ fn mean_and_reach(points: &[Point3<f32>]) -> (Vector3<f64>, f64) {
 }
 
 /// FGR's optimisation on normalised pairs: the motion of `source` onto
-/// `target` and whether `mu` reached `final_mu`.
+/// `target`, the steps it took and whether `mu` reached `final_mu` without
+/// a singular system on the way.
 fn graduated(
     source: &[Vector3<f64>],
     target: &[Vector3<f64>],
     fgr: &FastGlobalRegistration,
     final_mu: f64,
-) -> (Isometry3<f64>, bool) {
+    steps: usize,
+) -> (Isometry3<f64>, usize, bool) {
     let mut motion = Isometry3::identity();
     let mut mu: f64 = 1.0;
-    for step in 0..fgr.iteration_number {
+    let mut singular = false;
+    for step in 0..steps {
         if step % 4 == 0 && mu > final_mu {
             mu = (mu / fgr.division_factor).max(final_mu);
         }
@@ -255,6 +300,7 @@ fn graduated(
             }
         }
         let Some(cholesky) = normal.cholesky() else {
+            singular = true;
             break;
         };
         let step = -cholesky.solve(&gradient);
@@ -264,5 +310,5 @@ fn graduated(
         );
         motion = increment * motion;
     }
-    (motion, mu <= final_mu)
+    (motion, steps, !singular && mu <= final_mu)
 }

@@ -43,6 +43,20 @@ impl Bits {
             .map(|at| at * 64 + self.0[at].trailing_zeros() as usize)
     }
 
+    /// The members, ascending.
+    fn members(&self) -> impl Iterator<Item = usize> + '_ {
+        self.0.iter().enumerate().flat_map(|(at, &word)| {
+            let mut rest = word;
+            std::iter::from_fn(move || {
+                (rest != 0).then(|| {
+                    let bit = rest.trailing_zeros() as usize;
+                    rest &= rest - 1;
+                    at * 64 + bit
+                })
+            })
+        })
+    }
+
     fn and(&self, other: &Bits) -> Bits {
         Bits(self.0.iter().zip(&other.0).map(|(a, b)| a & b).collect())
     }
@@ -101,7 +115,7 @@ impl Graph {
             core[v] = level;
             removed[v] = true;
             order.push(v);
-            for u in (0..n).filter(|&u| !removed[u] && self.neighbors[v].contains(u)) {
+            for u in self.neighbors[v].members().filter(|&u| !removed[u]) {
                 buckets[degree[u]].remove(&u);
                 degree[u] -= 1;
                 buckets[degree[u]].insert(u);
@@ -123,15 +137,14 @@ impl Graph {
         for (at, &v) in order.iter().enumerate() {
             position[v] = at;
         }
-        let mut best = vec![order[n - 1]];
+        let mut best = self.greedy_clique(&core);
         for &v in order.iter().rev() {
             if core[v] < best.len() {
                 continue;
             }
-            let later: Vec<usize> = (0..n)
-                .filter(|&u| {
-                    position[u] > position[v] && core[u] >= best.len() && self.neighbors[v].contains(u)
-                })
+            let later: Vec<usize> = self.neighbors[v]
+                .members()
+                .filter(|&u| position[u] > position[v] && core[u] >= best.len())
                 .collect();
             if later.len() < best.len() {
                 continue;
@@ -149,6 +162,38 @@ impl Graph {
             }
         }
         best.sort_unstable();
+        best
+    }
+}
+
+impl Graph {
+    /// A large clique found greedily, the bound the exact search starts
+    /// from (as PMC's heuristic): from each vertex whose core number could
+    /// beat the best so far, its neighbours by descending core number (ties
+    /// by index), each added when joined to all added before.
+    fn greedy_clique(&self, core: &[usize]) -> Vec<usize> {
+        let n = self.neighbors.len();
+        let mut by_core: Vec<usize> = (0..n).collect();
+        by_core.sort_by_key(|&v| (std::cmp::Reverse(core[v]), v));
+        let mut best: Vec<usize> = vec![by_core[0]];
+        for &v in &by_core {
+            if core[v] < best.len() {
+                break;
+            }
+            let mut clique = vec![v];
+            let mut common = self.neighbors[v].clone();
+            let mut candidates: Vec<usize> = common.members().collect();
+            candidates.sort_by_key(|&u| (std::cmp::Reverse(core[u]), u));
+            for u in candidates {
+                if common.contains(u) {
+                    clique.push(u);
+                    common = common.and(&self.neighbors[u]);
+                }
+            }
+            if clique.len() > best.len() {
+                best = clique;
+            }
+        }
         best
     }
 }

@@ -2,7 +2,7 @@
 //! on FPFH correspondences and [`TeaserPlusPlus::solve`] on any
 //! correspondences, with its options [`TeaserPlusPlus`].
 
-use nalgebra::{Isometry3, Point3, Similarity3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Point3, Similarity3, Translation3, UnitQuaternion, Vector3};
 
 use crate::check;
 use crate::cloud::PointCloud;
@@ -10,7 +10,8 @@ use crate::error::{Error, Result};
 use crate::features::fpfh::Fpfh;
 use crate::features::matching::FeatureMatching;
 use crate::registration::Registration;
-use crate::registration::correspondences::{Target, pass};
+use crate::registration::closed_form::PointSums;
+use crate::registration::correspondences::{Sums, Target, pass};
 use crate::registration::feature_pairs::FeaturePairs;
 use crate::registration::max_clique::Graph;
 use crate::registration::motion::Motion;
@@ -44,16 +45,29 @@ pub const MAX_TEASER_CORRESPONDENCES: usize = 20_000;
 ///    `d`: see the clique search's notes).
 /// 3. *Rotation*: GNC-TLS (`rotation_gnc_factor`,
 ///    `rotation_max_iterations`, `rotation_cost_threshold`) on the
-///    differences of consecutive clique members, TEASER++'s chain.
-/// 4. *Translation*: truncated least squares axis by axis over the clique.
+///    differences of the clique members (see below).
+/// 4. *Translation*: truncated least squares axis by axis over the clique;
+///    the inliers are the clique's members within the bound on every axis.
+/// 5. *Refinement*: the least-squares motion over those inliers (Umeyama,
+///    with scale when estimated), which TEASER++ leaves out: the robust
+///    steps choose the inliers, and over inliers with Gaussian noise least
+///    squares is the best estimate (kept from step 4 when the inliers are
+///    fewer than 3 or collinear).
+///
+/// The rotation uses the differences of *every* pair of clique members,
+/// TEASER++'s complete graph, rather than its default chain of consecutive
+/// members: on noisy real scans the chain's few differences left the
+/// rotation outside the accuracy the global registrations are held to,
+/// where every pair brings it within (see `tests/global_registration.rs`).
 ///
 /// `use_absolute_scale` is accepted for the SDK's signature and changes
 /// nothing: the tuple test compares ratios of distances, which no common
 /// scale of the points alters (TEASER++'s matcher normalises both clouds by
 /// one factor, so it is a no-op there as well). The SDK's docs do not say
-/// how `noise_bound` relates to the data: here it is the largest distance,
-/// in the clouds' units, between a moved inlier source point and its
-/// target point on each axis. The fit's `fitness` and `inlier_rmse` are
+/// how `noise_bound` relates to the data: here, as in TEASER++, it is the
+/// largest distance, in the clouds' units, between a moved inlier source
+/// point and its target point (the translation's vote allows it on each
+/// axis). The fit's `fitness` and `inlier_rmse` are
 /// Open3D's within `noise_bound`.
 ///
 /// ```
@@ -86,8 +100,8 @@ pub struct TeaserPlusPlus {
     /// Correspondences passed to the solver at most (1 to 20,000). Default
     /// 1000.
     pub max_correspondences: usize,
-    /// The largest error of an inlier on each axis, in the clouds' units
-    /// (finite, `> 0`). Default 0.01.
+    /// The largest error of an inlier, in the clouds' units (finite,
+    /// `> 0`). Default 0.01.
     pub noise_bound: f64,
     /// The square of the truncation, in bounds (`> 0`). Default 1.
     pub cbar2: f64,
@@ -236,9 +250,11 @@ impl TeaserPlusPlus {
         if clique.len() < 3 {
             return Err(too_few(clique.len()));
         }
-        let (chain_source, chain_target): (Vec<Vector3<f64>>, Vec<Vector3<f64>>) = clique
-            .windows(2)
-            .map(|w| (scale * (source[w[1]] - source[w[0]]), target[w[1]] - target[w[0]]))
+        let (differences_source, differences_target): (Vec<Vector3<f64>>, Vec<Vector3<f64>>) = clique
+            .iter()
+            .enumerate()
+            .flat_map(|(at, &a)| clique[at + 1..].iter().map(move |&b| (a, b)))
+            .map(|(a, b)| (scale * (source[b] - source[a]), target[b] - target[a]))
             .unzip();
         let graduation = Graduation {
             noise_bound: pair_bound,
@@ -246,7 +262,7 @@ impl TeaserPlusPlus {
             max_iterations: self.rotation_max_iterations,
             cost_threshold: self.rotation_cost_threshold,
         };
-        let (rotation, _) = truncated_rotation(&chain_source, &chain_target, &graduation);
+        let (rotation, _) = truncated_rotation(&differences_source, &differences_target, &graduation);
         let offsets: Vec<Vector3<f64>> = clique
             .iter()
             .map(|&i| target[i].coords - scale * (rotation * source[i].coords))
@@ -262,25 +278,46 @@ impl TeaserPlusPlus {
                 *kept &= within;
             }
         }
-        let isometry = Isometry3::from_parts(
+        let inliers: Vec<usize> = clique
+            .iter()
+            .zip(&inlier)
+            .filter_map(|(&i, &kept)| kept.then_some(i))
+            .collect();
+        let robust = Similarity3::from_parts(
             Translation3::from(translation),
             UnitQuaternion::from_rotation_matrix(&rotation),
+            scale,
         );
+        let refined = least_squares(source, target, &inliers, self.estimate_scaling).unwrap_or(robust);
         let transformation = if self.estimate_scaling {
-            Motion::Scaled(Similarity3::from_isometry(isometry, scale))
+            Motion::Scaled(refined)
         } else {
-            Motion::Rigid(isometry)
+            Motion::Rigid(refined.isometry)
         };
         Ok(CorrespondenceFit {
             transformation,
-            inliers: clique
-                .iter()
-                .zip(inlier)
-                .filter_map(|(&i, kept)| kept.then_some(i))
-                .collect(),
+            inliers,
             clique,
         })
     }
+}
+
+/// Umeyama's least-squares motion over the `inliers`, summed about the
+/// first inlier's target point (so far coordinates lose nothing); `None`
+/// when the inliers cannot fix one (fewer than 3, or collinear).
+fn least_squares(
+    source: &[Point3<f64>],
+    target: &[Point3<f64>],
+    inliers: &[usize],
+    with_scale: bool,
+) -> Option<Similarity3<f64>> {
+    let centre = target[*inliers.first()?].coords;
+    let mut sums = PointSums::default();
+    for &i in inliers {
+        sums.add(source[i].coords - centre, target[i].coords - centre, i);
+    }
+    let to_centre = Similarity3::from_parts(Translation3::from(-centre), UnitQuaternion::identity(), 1.0);
+    Some(to_centre.inverse() * sums.umeyama(with_scale)? * to_centre)
 }
 
 /// What [`TeaserPlusPlus::solve`] found on a list of correspondences.

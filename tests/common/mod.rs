@@ -152,3 +152,37 @@ pub fn run_python_script(script: &str, args: &[&std::ffi::OsStr]) -> String {
     );
     String::from_utf8(output.stdout).unwrap()
 }
+
+/// The scans, thinned to at most about 20,000 points (registration is
+/// judged on the geometry, not on the point count), positions only.
+pub fn registration_scenes() -> Vec<(String, PointCloud)> {
+    let thinned = |cloud: PointCloud| {
+        let step = cloud.len().div_ceil(20_000).max(1);
+        PointCloud::new(cloud.every_nth(step).unwrap().positions().to_vec())
+    };
+    let mut scenes = Vec::new();
+    for name in [
+        "assimp/pond.0.ply",
+        "lidar/small_gicp_source.ply",
+        "lidar/small_gicp_target.ply",
+        "open3d/frag_115.ply",
+        "open3d/livingroom1_fragment_002.ply",
+        "pcl_table/table_remove_plane.ply",
+        "pcl_table/table_voxel_down.ply",
+        "stanford_bunny/bun000.ply",
+        "stanford_bunny/bun045.ply",
+        "stanford_bunny/bun_zipper.ply",
+        "stanford_bunny/bun_zipper_res4.ply",
+    ] {
+        if let Some(path) = shared_data(&format!("real/{name}")) {
+            scenes.push((
+                name.to_string(),
+                thinned(vitreous::io::load_point_cloud(path).unwrap()),
+            ));
+        }
+    }
+    for (name, cloud) in vitreous::synthetic::sample_scenes() {
+        scenes.push((name.to_string(), thinned(cloud)));
+    }
+    scenes
+}
