@@ -47,6 +47,24 @@ pub(crate) fn squared_distance(a: &[f32], b: &[f32]) -> f64 {
         .sum()
 }
 
+/// [`squared_distance`] when it is at most `limit`, else `None`, found
+/// without summing every column once the partial sum exceeds the limit
+/// (the terms are non-negative and rounding keeps their running sum
+/// monotone, so a partial sum above the limit stays above it).
+fn distance_within(a: &[f32], b: &[f32], limit: f64) -> Option<f64> {
+    let mut sum = 0.0;
+    for (a, b) in a.chunks(8).zip(b.chunks(8)) {
+        for (&x, &y) in a.iter().zip(b) {
+            let d = f64::from(x) - f64::from(y);
+            sum += d * d;
+        }
+        if sum > limit {
+            return None;
+        }
+    }
+    Some(sum)
+}
+
 impl<'a> DescriptorTree<'a> {
     /// The tree over every row of `descriptors` (at most `u32::MAX` rows).
     ///
@@ -81,16 +99,27 @@ impl<'a> DescriptorTree<'a> {
             row: usize::MAX,
             squared_distance: f64::INFINITY,
         };
-        self.search(&self.root, query, &mut best);
+        let mut offsets = vec![0.0; self.descriptors.dimension()];
+        self.search(&self.root, query, &mut best, 0.0, &mut offsets);
         best
     }
 
-    fn search(&self, node: &Node, query: &[f32], best: &mut Nearest) {
+    /// Searches `node`, whose cell lies at least `reach` (squared) from the
+    /// query: the sum over dimensions of the squared `offsets` from the
+    /// query to the cell's faces (Arya and Mount's incremental distance, as
+    /// FLANN's exact search uses). Bounding a far cell by every split on
+    /// the way down, not only the last, is what lets a 33-dimensional tree
+    /// prune.
+    fn search(&self, node: &Node, query: &[f32], best: &mut Nearest, reach: f64, offsets: &mut [f64]) {
         match node {
             Node::Leaf(range) => {
                 for &row in &self.order[range.clone()] {
                     let row = row as usize;
-                    let distance = squared_distance(query, self.descriptors.row(row));
+                    let Some(distance) =
+                        distance_within(query, self.descriptors.row(row), best.squared_distance)
+                    else {
+                        continue;
+                    };
                     if distance < best.squared_distance
                         || (distance == best.squared_distance && row < best.row)
                     {
@@ -113,15 +142,25 @@ impl<'a> DescriptorTree<'a> {
                 } else {
                     (above, below)
                 };
-                self.search(near, query, best);
-                // Equal distances stay in play: a lower row may tie.
-                if offset * offset <= best.squared_distance {
-                    self.search(far, query, best);
+                self.search(near, query, best, reach, offsets);
+                let previous = offsets[*dimension];
+                let far_reach = reach - previous * previous + offset * offset;
+                // Equal distances stay in play (a lower row may tie), and
+                // the bound, summed in another order than the distances,
+                // is allowed a rounding's slack.
+                if far_reach <= best.squared_distance * (1.0 + BOUND_SLACK) {
+                    offsets[*dimension] = offset;
+                    self.search(far, query, best, far_reach, offsets);
+                    offsets[*dimension] = previous;
                 }
             }
         }
     }
 }
+
+/// The relative slack of the cell bound against the best distance: far
+/// above the rounding of a 33-term sum, far below any real gap.
+const BOUND_SLACK: f64 = 1e-9;
 
 /// The subtree over the rows `order[range]`: rows with the split
 /// dimension's value `<= value` below, the rest above.
@@ -150,19 +189,21 @@ fn build(descriptors: &Descriptors, order: &mut [u32], range: std::ops::Range<us
     }
 }
 
-/// The dimension along which `rows` spread the most.
+/// The dimension along which `rows` vary the most (greatest variance,
+/// the lowest dimension among equals). Variance rather than range, as
+/// FLANN splits: a few outlying descriptors widen a range without making
+/// the dimension a useful split for the rest.
 fn widest_dimension(descriptors: &Descriptors, rows: &[u32]) -> usize {
+    let count = rows.len() as f64;
     (0..descriptors.dimension())
         .map(|dimension| {
-            let (low, high) = rows
-                .iter()
-                .fold((f32::INFINITY, f32::NEG_INFINITY), |(low, high), &row| {
-                    let value = descriptors.row(row as usize)[dimension];
-                    (low.min(value), high.max(value))
-                });
-            (high - low, dimension)
+            let (sum, squares) = rows.iter().fold((0.0, 0.0), |(sum, squares), &row| {
+                let value = f64::from(descriptors.row(row as usize)[dimension]);
+                (sum + value, squares + value * value)
+            });
+            (squares / count - (sum / count).powi(2), dimension)
         })
-        .fold((f32::NEG_INFINITY, 0), |best, candidate| {
+        .fold((f64::NEG_INFINITY, 0), |best, candidate| {
             if candidate.0 > best.0 { candidate } else { best }
         })
         .1
