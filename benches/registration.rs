@@ -10,6 +10,12 @@
 //! point-to-point ICP: kiddo's nearest target point of every moved source
 //! point in parallel, then the same closed form in f64.
 //!
+//! Then the global registrations at 100k points, FPFH and matching
+//! included, on the tabletop case from the identity: normals from 20
+//! points within 1% of the extent, features from 30 within 2.5% (the SDK's
+//! neighbour counts), Fast Global Registration's final scale and TEASER++'s
+//! noise bound 1% of the extent.
+//!
 //! `cargo bench --bench registration`
 
 use std::hint::black_box;
@@ -22,7 +28,10 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nalgebra::{Matrix3, Rotation3, Similarity3, UnitQuaternion, Vector3};
 use rayon::prelude::*;
-use vitreous::{Motion, NormalEstimation, PointCloud, PointToPlaneIcp, PointToPointIcp, synthetic};
+use vitreous::{
+    FastGlobalRegistration, Motion, NormalEstimation, PointCloud, PointToPlaneIcp, PointToPointIcp,
+    TeaserPlusPlus, synthetic,
+};
 
 const ITERATIONS: usize = 30;
 
@@ -139,5 +148,29 @@ fn registration(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, registration);
+fn global_registration(c: &mut Criterion) {
+    let mut group = c.benchmark_group("global_registration");
+    group.sample_size(10);
+    let target = PointCloud::new(synthetic::tabletop_cans(100_000, 3).positions().to_vec());
+    let case = cases::case(&target, &cases::STANDARD, 7);
+    let extent = case.extent;
+    group.throughput(Throughput::Elements(
+        (case.source.len() + case.target.len()) as u64,
+    ));
+    let fgr = FastGlobalRegistration::new(0.01 * extent)
+        .normal_radius(0.01 * extent)
+        .feature_radius(0.025 * extent);
+    group.bench_function(BenchmarkId::new("vitreous_fast_global", "tabletop"), |b| {
+        b.iter(|| black_box(case.source.register_fast_global(&case.target, &fgr).unwrap()))
+    });
+    let teaser = TeaserPlusPlus::new(0.01 * extent)
+        .normal_radius(0.01 * extent)
+        .feature_radius(0.025 * extent);
+    group.bench_function(BenchmarkId::new("vitreous_teaser", "tabletop"), |b| {
+        b.iter(|| black_box(case.source.register_teaser(&case.target, &teaser).unwrap()))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, registration, global_registration);
 criterion_main!(benches);

@@ -165,8 +165,23 @@ fn render(_: &PointCloud, _: &PointCloud, path: &std::path::Path) -> Result<()> 
     Ok(())
 }
 
-fn main() -> Result<()> {
-    let arguments = arguments().map_err(|message| vitreous::Error::parameter("arguments", message))?;
+fn main() -> std::process::ExitCode {
+    let outcome = match arguments() {
+        Ok(arguments) => run(&arguments).map_err(|error| error.to_string()),
+        Err(message) => Err(format!(
+            "{message}\nusage: register_two_scans [--source a.ply --target b.ply] [--teaser] [--render out.png]"
+        )),
+    };
+    match outcome {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("{message}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(arguments: &Arguments) -> Result<()> {
     let (source, target, truth) = match (&arguments.source, &arguments.target) {
         (Some(source), Some(target)) => step("load both scans", || {
             Ok((

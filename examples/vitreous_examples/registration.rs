@@ -77,6 +77,34 @@ fn small_motion() -> Isometry3<f64> {
     )
 }
 
+/// A large motion: 40 degrees about a tilted axis through the centroid,
+/// and 30 mm.
+fn large_motion(scene: &PointCloud) -> Result<Isometry3<f64>> {
+    let centre = scene.centroid()?.coords.cast::<f64>();
+    let turn = nalgebra::UnitQuaternion::from_scaled_axis(
+        Vector3::new(0.3, -0.4, 1.0).normalize() * 40f64.to_radians(),
+    );
+    Ok(Isometry3::from_parts(
+        (centre + Vector3::new(30.0, 0.0, 0.0) - turn * centre).into(),
+        turn,
+    ))
+}
+
+/// The voxel (1.5% of the target's bounding-box diagonal, as Open3D's
+/// registration tutorial sizes it) and both clouds' positions downsampled
+/// by it. The sample's normals are left behind so that both clouds' normals
+/// are estimated alike: FPFH depends on how normals are oriented.
+fn downsampled(source: &PointCloud, target: &PointCloud) -> Result<(f64, PointCloud, PointCloud)> {
+    let target = &PointCloud::new(target.positions().to_vec());
+    let aabb = vitreous::calculate_axis_aligned_bounding_box(target)?;
+    let voxel = 0.015 * aabb.extent().norm();
+    Ok((
+        voxel,
+        vitreous::filter_point_cloud_using_voxel_downsampling(source, voxel)?,
+        vitreous::filter_point_cloud_using_voxel_downsampling(target, voxel)?,
+    ))
+}
+
 pub const ENTRIES: &[Entry] = &[
     Entry {
         name: "register_point_clouds_using_centroid_translation",
@@ -154,6 +182,60 @@ pub const ENTRIES: &[Entry] = &[
             let source = moved_copy(cloud, &truth)?;
             let rows = vitreous::register_point_clouds_using_cuboid_translation_sampler_icp(
                 &source, cloud, EYE, 30.0, -90.0, 90.0, -1.0, 1.0, -1.0, 1.0, 0.9, 0.5, 50, 10.0, false,
+            )?;
+            overlay(cloud, &source, rows, &truth)
+        },
+    },
+    Entry {
+        name: "register_point_clouds_using_fast_global_registration",
+        sample: ENGINE,
+        run: |cloud| {
+            // Turned 40 degrees: no start near the answer is needed. Both
+            // clouds downsampled first, every size following the voxel.
+            let truth = large_motion(cloud)?;
+            let source = moved_copy(cloud, &truth)?;
+            let (voxel, source_down, target_down) = downsampled(&source, cloud)?;
+            let rows = vitreous::register_point_clouds_using_fast_global_registration(
+                &source_down,
+                &target_down,
+                EYE,
+                2.0 * voxel,
+                30,
+                5.0 * voxel,
+                100,
+                0.3,
+                voxel,
+            )?;
+            overlay(cloud, &source, rows, &truth)
+        },
+    },
+    Entry {
+        name: "register_point_clouds_using_teaserplusplus",
+        sample: ENGINE,
+        run: |cloud| {
+            // The same turn, inliers within three quarters of a voxel.
+            let truth = large_motion(cloud)?;
+            let source = moved_copy(cloud, &truth)?;
+            let (voxel, source_down, target_down) = downsampled(&source, cloud)?;
+            let rows = vitreous::register_point_clouds_using_teaserplusplus(
+                &source_down,
+                &target_down,
+                EYE,
+                2.0 * voxel,
+                30,
+                5.0 * voxel,
+                100,
+                false,
+                true,
+                true,
+                0.95,
+                1000,
+                0.75 * voxel,
+                1.0,
+                false,
+                1.4,
+                100,
+                1e-12,
             )?;
             overlay(cloud, &source, rows, &truth)
         },

@@ -28,7 +28,7 @@ pub const MAX_TEASER_CORRESPONDENCES: usize = 20_000;
 /// TEASER++, with the SDK's names and defaults.
 ///
 /// The correspondences are FPFH matches, as for
-/// [`PointCloud::register_fast_global`] (with `use_crosscheck`,
+/// [`PointCloud::register_fast_global`] (whose notes on normals hold here) (with `use_crosscheck`,
 /// `use_tuple_test`, `tuple_scale` and `max_correspondences` as
 /// [`FeatureMatching`] has them). Then TEASER++'s steps, every bound being
 /// `noise_bound * sqrt(cbar2)` for a point and twice that for the
