@@ -35,23 +35,11 @@ pub(crate) struct DescriptorTree<'a> {
 }
 
 /// The squared distance between two descriptors, summed in f64 in column
-/// order (the same value from every path, every row a lower bound by its
-/// columns, since rounding keeps a sum of non-negative terms monotone).
-pub(crate) fn squared_distance(a: &[f32], b: &[f32]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(&x, &y)| {
-            let d = f64::from(x) - f64::from(y);
-            d * d
-        })
-        .sum()
-}
-
-/// [`squared_distance`] when it is at most `limit`, else `None`, found
-/// without summing every column once the partial sum exceeds the limit
-/// (the terms are non-negative and rounding keeps their running sum
-/// monotone, so a partial sum above the limit stays above it).
-fn distance_within(a: &[f32], b: &[f32], limit: f64) -> Option<f64> {
+/// order (the same value from every path), when it is at most `limit`,
+/// else `None`: the sum stops once a partial sum exceeds the limit, since
+/// the terms are non-negative and rounding keeps their running sum
+/// monotone, so a partial sum above the limit stays above it.
+pub(crate) fn squared_distance_within(a: &[f32], b: &[f32], limit: f64) -> Option<f64> {
     let mut sum = 0.0;
     for (a, b) in a.chunks(8).zip(b.chunks(8)) {
         for (&x, &y) in a.iter().zip(b) {
@@ -116,7 +104,7 @@ impl<'a> DescriptorTree<'a> {
                 for &row in &self.order[range.clone()] {
                     let row = row as usize;
                     let Some(distance) =
-                        distance_within(query, self.descriptors.row(row), best.squared_distance)
+                        squared_distance_within(query, self.descriptors.row(row), best.squared_distance)
                     else {
                         continue;
                     };
@@ -229,7 +217,12 @@ mod tests {
         for _ in 0..300 {
             let query: Vec<f32> = (0..5).map(|_| next() * 4.0).collect();
             let expected = (0..descriptors.len())
-                .map(|row| (squared_distance(&query, descriptors.row(row)), row))
+                .map(|row| {
+                    (
+                        squared_distance_within(&query, descriptors.row(row), f64::INFINITY).unwrap(),
+                        row,
+                    )
+                })
                 .fold((f64::INFINITY, usize::MAX), |best, candidate| {
                     if candidate.0 < best.0 { candidate } else { best }
                 });
