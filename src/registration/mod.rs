@@ -6,6 +6,10 @@
 //!   ICP shares; [`plane_icp`]: point-to-plane ICP ([`PointToPlaneIcp`])
 //!   with its robust kernels.
 //! - [`sampling`]: ICP from a grid of start rotations or translations.
+//! - [`fgr`]: Fast Global Registration; [`teaser`]: TEASER++, with its
+//!   steps in [`truncated`] (truncated least squares by voting),
+//!   [`max_clique`] (the exact maximum clique) and [`robust_rotation`]
+//!   (GNC-TLS); [`feature_pairs`]: the FPFH correspondences both start from.
 //! - [`correspondences`]: one pass of nearest-target pairs and their sums;
 //!   [`closed_form`]: the steps solved from those sums; [`motion`]: the
 //!   [`Motion`] found.
