@@ -15,6 +15,8 @@ use crate::error::Result;
 use crate::kernel::parallel;
 use crate::neighbors::closest::ClosestScratch;
 use crate::neighbors::index::NeighborIndex;
+use crate::registration::Registration;
+use crate::registration::motion::Motion;
 
 /// Source points per parallel task of a pass: small enough to keep both
 /// threads busy on a cloud of tens of thousands of points.
@@ -145,4 +147,34 @@ pub(crate) fn pass<S: Sums>(
         total.sums.merge(unit.sums);
     }
     Ok(total)
+}
+
+/// The fit of `source` moved by `motion` on `target` as Open3D measures
+/// it (pairs within `distance`), with the steps taken to find the motion:
+/// what the global registrations return.
+///
+/// # Errors
+/// As [`Target::new`] and [`pass`].
+pub(crate) fn measured_fit(
+    source: &PointCloud,
+    target: &PointCloud,
+    motion: Motion,
+    distance: f64,
+    (iterations, converged): (usize, bool),
+) -> Result<Registration> {
+    let measured = pass(
+        &Target::new(target)?,
+        source.positions(),
+        &motion.similarity(),
+        distance,
+        || (),
+    )?;
+    Ok(Registration {
+        transformation: motion,
+        fitness: measured.fitness(source.len()),
+        inlier_rmse: measured.inlier_rmse(),
+        correspondences: measured.count,
+        iterations,
+        converged,
+    })
 }

@@ -17,6 +17,20 @@ pub(crate) struct FeaturePairs {
     pub(crate) pairs: Vec<(usize, usize)>,
 }
 
+/// The FPFH of the global registrations' four SDK parameters.
+pub(crate) fn fpfh_of(
+    normal_radius: f64,
+    normal_max_neighbors: usize,
+    feature_radius: f64,
+    feature_max_neighbors: usize,
+) -> Fpfh {
+    Fpfh::new()
+        .normal_radius(normal_radius)
+        .normal_max_neighbors(normal_max_neighbors)
+        .feature_radius(feature_radius)
+        .feature_max_neighbors(feature_max_neighbors)
+}
+
 impl FeaturePairs {
     /// Matches the FPFH descriptors of `source` after `initial` with those
     /// of `target`. The descriptors are taken on the moved source, so that

@@ -7,11 +7,10 @@ use nalgebra::{Isometry3, Matrix6, Point3, Vector3, Vector6};
 use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::features::fpfh::Fpfh;
 use crate::features::matching::FeatureMatching;
 use crate::registration::Registration;
-use crate::registration::correspondences::{Target, pass};
-use crate::registration::feature_pairs::FeaturePairs;
+use crate::registration::correspondences::measured_fit;
+use crate::registration::feature_pairs::{FeaturePairs, fpfh_of};
 use crate::registration::motion::Motion;
 
 const METHOD: &str = "fast global registration";
@@ -164,11 +163,12 @@ impl PointCloud {
         fgr: &FastGlobalRegistration,
     ) -> Result<Registration> {
         fgr.check()?;
-        let fpfh = Fpfh::new()
-            .normal_radius(fgr.normal_radius)
-            .normal_max_neighbors(fgr.normal_max_neighbors)
-            .feature_radius(fgr.feature_radius)
-            .feature_max_neighbors(fgr.feature_max_neighbors);
+        let fpfh = fpfh_of(
+            fgr.normal_radius,
+            fgr.normal_max_neighbors,
+            fgr.feature_radius,
+            fgr.feature_max_neighbors,
+        );
         let matching = FeatureMatching::new()
             .cross_check(true)
             .tuple_test(true)
@@ -218,17 +218,13 @@ impl PointCloud {
         let translation = target_mean - rotation * source_mean + scale * normalised.translation.vector;
         let found_motion = Motion::Rigid(Isometry3::from_parts(translation.into(), rotation));
         let motion = found_motion.after(&fgr.initial_transformation_matrix);
-        let indexed = Target::new(target)?;
-        let distance = fgr.max_correspondence_distance;
-        let measured = pass(&indexed, self.positions(), &motion.similarity(), distance, || ())?;
-        Ok(Registration {
-            transformation: motion,
-            fitness: measured.fitness(self.len()),
-            inlier_rmse: measured.inlier_rmse(),
-            correspondences: measured.count,
-            iterations: steps,
-            converged,
-        })
+        measured_fit(
+            self,
+            target,
+            motion,
+            fgr.max_correspondence_distance,
+            (steps, converged),
+        )
     }
 }
 

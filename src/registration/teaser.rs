@@ -7,12 +7,11 @@ use nalgebra::{Point3, Similarity3, Translation3, UnitQuaternion, Vector3};
 use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::features::fpfh::Fpfh;
 use crate::features::matching::FeatureMatching;
 use crate::registration::Registration;
 use crate::registration::closed_form::PointSums;
-use crate::registration::correspondences::{Sums, Target, pass};
-use crate::registration::feature_pairs::FeaturePairs;
+use crate::registration::correspondences::{Sums, measured_fit};
+use crate::registration::feature_pairs::{FeaturePairs, fpfh_of};
 use crate::registration::max_clique::Graph;
 use crate::registration::motion::Motion;
 use crate::registration::robust_rotation::{Graduation, truncated_rotation};
@@ -424,11 +423,12 @@ impl PointCloud {
         teaser: &TeaserPlusPlus,
     ) -> Result<TeaserRegistration> {
         teaser.check()?;
-        let fpfh = Fpfh::new()
-            .normal_radius(teaser.normal_radius)
-            .normal_max_neighbors(teaser.normal_max_neighbors)
-            .feature_radius(teaser.feature_radius)
-            .feature_max_neighbors(teaser.feature_max_neighbors);
+        let fpfh = fpfh_of(
+            teaser.normal_radius,
+            teaser.normal_max_neighbors,
+            teaser.feature_radius,
+            teaser.feature_max_neighbors,
+        );
         let matching = FeatureMatching::new()
             .cross_check(teaser.use_crosscheck)
             .tuple_test(teaser.use_tuple_test)
@@ -446,23 +446,8 @@ impl PointCloud {
         let (source_points, target_points) = found.points(target);
         let fit = teaser.solve(&source_points, &target_points)?;
         let motion = fit.transformation.after(&teaser.initial_transformation_matrix);
-        let indexed = Target::new(target)?;
-        let measured = pass(
-            &indexed,
-            self.positions(),
-            &motion.similarity(),
-            teaser.noise_bound,
-            || (),
-        )?;
         Ok(TeaserRegistration {
-            registration: Registration {
-                transformation: motion,
-                fitness: measured.fitness(self.len()),
-                inlier_rmse: measured.inlier_rmse(),
-                correspondences: measured.count,
-                iterations: 1,
-                converged: true,
-            },
+            registration: measured_fit(self, target, motion, teaser.noise_bound, (1, true))?,
             inliers: fit.inliers.iter().map(|&at| found.pairs[at]).collect(),
         })
     }
