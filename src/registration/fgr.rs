@@ -24,7 +24,7 @@ const SMALLEST_FINAL_MU: f64 = 1e-24;
 /// and defaults and FGR's own for what the SDK leaves out.
 ///
 /// The correspondences are the mutual nearest FPFH descriptors (see
-/// [`Fpfh`] for how normals are taken or estimated; FPFH depends on the
+/// [`Fpfh`](crate::Fpfh) for how normals are taken or estimated; FPFH depends on the
 /// normals' orientation, so both clouds' normals should come alike, both
 /// given by the same tool or both estimated) kept by FGR's tuple
 /// test ([`FeatureMatching`] with `tuple_scale`, `maximum_tuple_count`
