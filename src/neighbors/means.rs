@@ -13,7 +13,7 @@
 use crate::error::Result;
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::scale::typical_kth_distance;
-use crate::neighbors::search::{Pending, Slot, search};
+use crate::neighbors::search::{MAX_CANDIDATES, Pending, Slot, search};
 use crate::neighbors::slots::MeanSlots;
 use crate::neighbors::tree::answer_with_tree;
 
@@ -28,6 +28,12 @@ const COARSE_CELLS: f64 = 1.5;
 /// At most this many pending points are searched ever wider on the coarse
 /// grid; more go to the k-d tree.
 const WIDENING_LIMIT: usize = 1024;
+
+/// At most this many points left for the k-d tree are searched instead on
+/// the coarse grid with no cap on a block's points: building the tree over
+/// a million points costs more than measuring a few queries against all of
+/// them.
+const TOO_FEW_FOR_TREE: usize = 64;
 
 /// Every point's mean distance to its k nearest other points, in the order
 /// the neighbour grid sorted the points into, with each one's input index:
@@ -48,23 +54,63 @@ pub(crate) fn mean_neighbor_distances(
     high: [f64; 3],
     k: usize,
 ) -> Result<NeighborMeans> {
+    means_with_cap(points, low, high, k, MAX_CANDIDATES)
+}
+
+/// [`mean_neighbor_distances`] measuring blocks of at most `max_candidates`
+/// points (the tests lower it to reach every path on small clouds).
+fn means_with_cap(
+    points: &[[f32; 3]],
+    low: [f64; 3],
+    high: [f64; 3],
+    k: usize,
+    max_candidates: usize,
+) -> Result<NeighborMeans> {
     let means = MeanSlots::new(points.len());
     let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything: Vec<u32> = (0..points.len() as u32).collect();
-    let first = search(&fine, &everything, k, 1, &means, Slot::Position);
-    let second = search(&fine, &first.crowded, k, 2, &means, Slot::Position);
-    let pending = Pending {
+    let first = search(&fine, &everything, (k, 1, max_candidates), &means, Slot::Position);
+    let second = search(
+        &fine,
+        &first.crowded,
+        (k, 2, max_candidates),
+        &means,
+        Slot::Position,
+    );
+    let (pending, overfull) = Pending {
         crowded: second.crowded,
         isolated: [first.isolated, second.isolated].concat(),
+        overfull: [first.overfull, second.overfull].concat(),
     }
-    .into_all();
-    if pending.is_empty() {
-        return Ok(NeighborMeans {
-            means: means.into_means(),
-            indices: fine.into_ids(),
-        });
+    .into_retry_and_overfull();
+    let left = if pending.is_empty() && overfull.is_empty() {
+        Vec::new()
+    } else {
+        search_coarser(points, &fine, (&pending, &overfull), (k, max_candidates), &means)
+    };
+    let indices = fine.into_ids();
+    if !left.is_empty() {
+        answer_with_tree(points, &indices, &left, k, &means)?;
     }
+    Ok(NeighborMeans {
+        means: means.into_means(),
+        indices,
+    })
+}
+
+/// Searches a grid of whole cells of `fine` sized for the `pending` points
+/// (positions in `fine`, ascending), widening while few remain; records the
+/// means it finds and returns the positions in `fine` it leaves for the
+/// k-d tree. The `overfull` points (positions in `fine`, ascending) are
+/// searched there too when they and the points left are few enough.
+fn search_coarser(
+    points: &[[f32; 3]],
+    fine: &NeighborGrid,
+    (pending, overfull): (&[u32], &[u32]),
+    (k, max_candidates): (usize, usize),
+    means: &MeanSlots,
+) -> Vec<u32> {
     let coarse_size = if pending.len() > k {
         let sparse: Vec<[f32; 3]> = pending
             .iter()
@@ -75,12 +121,25 @@ pub(crate) fn mean_neighbor_distances(
         fine.cell_size * 4.0
     };
     let coarse = fine.coarsened((coarse_size / fine.cell_size).round().max(2.0) as u64);
-    let indices = fine.into_ids();
-    let mut queries = grid_positions(&coarse, &pending);
+    let mut queries = grid_positions(&coarse, pending);
+    let mut overfull = grid_positions(&coarse, overfull);
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
-    while !queries.is_empty() && (radius <= 2 || queries.len() <= WIDENING_LIMIT) {
-        queries = search(&coarse, &queries, k, radius, &means, Slot::Id).into_all();
+    loop {
+        let cap = if queries.len() + overfull.len() <= TOO_FEW_FOR_TREE {
+            queries.append(&mut overfull);
+            queries.sort_unstable();
+            usize::MAX
+        } else {
+            max_candidates
+        };
+        if queries.is_empty() || (radius > 2 && queries.len() > WIDENING_LIMIT) {
+            break;
+        }
+        let (retry, too_many) =
+            search(&coarse, &queries, (k, radius, cap), means, Slot::Id).into_retry_and_overfull();
+        queries = retry;
+        overfull.extend(too_many);
         if radius >= widest {
             break;
         }
@@ -90,18 +149,11 @@ pub(crate) fn mean_neighbor_distances(
             (radius * 2).min(widest)
         };
     }
-    let pending: Vec<u32> = queries
+    queries
         .iter()
+        .chain(&overfull)
         .map(|&position| coarse.ids()[position as usize])
-        .collect();
-    drop(coarse);
-    if !pending.is_empty() {
-        answer_with_tree(points, &indices, &pending, k, &means)?;
-    }
-    Ok(NeighborMeans {
-        means: means.into_means(),
-        indices,
-    })
+        .collect()
 }
 
 /// The positions in `grid`'s order of the points whose ids are `ids`,
@@ -172,10 +224,14 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(48))]
 
         #[test]
-        fn grid_means_are_the_brute_force_means_bit_for_bit(points in uneven_cloud(), k in 1usize..24) {
+        fn grid_means_are_the_brute_force_means_bit_for_bit(
+            points in uneven_cloud(),
+            k in 1usize..24,
+            max_candidates in prop_oneof![Just(MAX_CANDIDATES), 30usize..400],
+        ) {
             prop_assume!(points.len() > k);
             let (low, high) = bounds(&points);
-            let found = mean_neighbor_distances(&points, low, high, k).unwrap();
+            let found = means_with_cap(&points, low, high, k, max_candidates).unwrap();
             let mut means = vec![f64::NAN; points.len()];
             for (&mean, &index) in found.means.iter().zip(&found.indices) {
                 means[index as usize] = mean;

@@ -3,9 +3,13 @@
 //!
 //! The k-th neighbour distance is measured exactly on two evenly strided
 //! subsamples (one four times the other) and extrapolated to the whole cloud
-//! by the power law `r ~ n^(-1/d)`, with the dimension `d` (1 for lines, 2 for
-//! surfaces, 3 for volumes) read off the two subsamples. The estimate only
-//! sets the speed of the search, never its answers.
+//! by the power law `r ~ n^(-1/d)`, with the dimension `d` (2 for surfaces,
+//! 3 for volumes) read off the two subsamples. A dimension below 2 is taken
+//! as 2: in a cloud of many small parts (bin picking) a small subsample's
+//! k-th neighbour lies in another part, which reads as a dimension near 1
+//! and shrank the cells threefold; a true line of points is rarer and only
+//! gets larger cells than it needs. The estimate only sets the speed of the
+//! search, never its answers.
 
 use std::num::NonZeroUsize;
 
@@ -30,7 +34,7 @@ pub(crate) fn typical_kth_distance(points: &[[f32; 3]], k: usize) -> f64 {
     }
     let near_small = median_kth_distance(points, small, k);
     let inverse_dimension = if near_large > 0.0 && near_small > near_large {
-        ((near_small / near_large).ln() / (large as f64 / small as f64).ln()).clamp(1.0 / 3.0, 1.0)
+        ((near_small / near_large).ln() / (large as f64 / small as f64).ln()).clamp(1.0 / 3.0, 0.5)
     } else {
         0.5
     };

@@ -24,6 +24,12 @@ const QUERIES_PER_TASK: usize = 4096;
 /// and of the f32 distances.
 const FACE_MARGIN: f64 = 1e-5;
 
+/// The most points a block may hold for its queries to be measured, unless
+/// the caller lifts the cap: a query against more (a sparse point beside a
+/// dense region, on a grid sized for sparse points) costs more than the k-d
+/// tree's answer, when there are enough such queries to pay for the tree.
+pub(crate) const MAX_CANDIDATES: usize = 8192;
+
 /// The queries a search leaves pending, each list in order.
 pub(crate) struct Pending {
     /// Those whose block held more than `k` points: a wider block usually
@@ -32,15 +38,19 @@ pub(crate) struct Pending {
     /// Those whose block held `k` points or fewer (isolated points), not
     /// measured at all.
     pub(crate) isolated: Vec<u32>,
+    /// Those whose block held more than the cap on candidates, not
+    /// measured either: for the k-d tree.
+    pub(crate) overfull: Vec<u32>,
 }
 
 impl Pending {
-    /// Both lists in one, in order.
-    pub(crate) fn into_all(self) -> Vec<u32> {
-        let mut all = self.crowded;
-        all.extend(self.isolated);
-        all.sort_unstable();
-        all
+    /// The crowded and isolated queries in one list, in order (those that
+    /// a wider block or a coarser grid may answer), and the overfull ones.
+    pub(crate) fn into_retry_and_overfull(self) -> (Vec<u32>, Vec<u32>) {
+        let mut retry = self.crowded;
+        retry.extend(self.isolated);
+        retry.sort_unstable();
+        (retry, self.overfull)
     }
 }
 
@@ -54,24 +64,24 @@ pub(crate) enum Slot {
 }
 
 /// Searches `radius` cells around the cells of `queries` (positions in cell
-/// order, ascending) for each one's `k` nearest other points, records the
-/// means it finds in `means` at their `slot` and returns the positions still
-/// pending.
+/// order, ascending) for each one's `k` nearest other points, measuring
+/// blocks of at most `max_candidates` points, records the means it finds in
+/// `means` at their `slot` and returns the positions still pending.
 pub(crate) fn search(
     grid: &NeighborGrid,
     queries: &[u32],
-    k: usize,
-    radius: u64,
+    (k, radius, max_candidates): (usize, u64, usize),
     means: &MeanSlots,
     slot: Slot,
 ) -> Pending {
     let tasks: Vec<&[u32]> = queries.chunks(QUERIES_PER_TASK).collect();
     let pending = parallel::map_parts(tasks, |_, queries| {
-        let (found, crowded, isolated) = dispatch(SearchTask {
+        let (found, pending) = dispatch(SearchTask {
             grid,
             queries,
             k,
             radius,
+            max_candidates,
         });
         // Recorded after the search, in a loop of nothing else: a store
         // that misses the cache (a slot far from the last) held up the
@@ -85,13 +95,19 @@ pub(crate) fn search(
                 means.set(at, mean);
             }
         }
-        (crowded, isolated)
+        pending
     });
-    let (crowded, isolated): (Vec<_>, Vec<_>) = pending.into_iter().unzip();
-    Pending {
-        crowded: crowded.into_iter().flatten().collect(),
-        isolated: isolated.into_iter().flatten().collect(),
+    let mut all = Pending {
+        crowded: Vec::new(),
+        isolated: Vec::new(),
+        overfull: Vec::new(),
+    };
+    for part in pending {
+        all.crowded.extend(part.crowded);
+        all.isolated.extend(part.isolated);
+        all.overfull.extend(part.overfull);
     }
+    all
 }
 
 /// The search for a run of queries.
@@ -100,6 +116,7 @@ struct SearchTask<'a> {
     queries: &'a [u32],
     k: usize,
     radius: u64,
+    max_candidates: usize,
 }
 
 /// Reusable buffers of one task.
@@ -109,12 +126,11 @@ struct Scratch<'a> {
 }
 
 impl Kernel for SearchTask<'_> {
-    /// Each query's mean (NaN while pending), the crowded and the isolated
-    /// pending queries.
-    type Output = (Vec<f64>, Vec<u32>, Vec<u32>);
+    /// Each query's mean (NaN while pending) and the pending queries.
+    type Output = (Vec<f64>, Pending);
 
     #[inline(always)]
-    fn run(self) -> (Vec<f64>, Vec<u32>, Vec<u32>) {
+    fn run(self) -> (Vec<f64>, Pending) {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
@@ -122,7 +138,11 @@ impl Kernel for SearchTask<'_> {
             candidates: Candidates::new(grid.columns()),
             selection: Selection::default(),
         };
-        let (mut crowded, mut isolated) = (Vec::new(), Vec::new());
+        let mut pending = Pending {
+            crowded: Vec::new(),
+            isolated: Vec::new(),
+            overfull: Vec::new(),
+        };
         let mut found = vec![f64::NAN; self.queries.len()];
         let mut reach = None;
         let mut cell = None::<usize>;
@@ -136,7 +156,11 @@ impl Kernel for SearchTask<'_> {
                 faces = grid.block_faces(coordinates, self.radius);
             }
             if scratch.candidates.len() <= self.k {
-                isolated.push(position);
+                pending.isolated.push(position);
+                continue;
+            }
+            if scratch.candidates.len() > self.max_candidates {
+                pending.overfull.push(position);
                 continue;
             }
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
@@ -145,10 +169,10 @@ impl Kernel for SearchTask<'_> {
                     *slot = mean;
                     reach = Some(farthest);
                 }
-                None => crowded.push(position),
+                None => pending.crowded.push(position),
             }
         }
-        (found, crowded, isolated)
+        (found, pending)
     }
 }
 
