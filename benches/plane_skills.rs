@@ -12,19 +12,6 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::Point3;
 use vitreous::{Plane, synthetic};
 
-/// The reference: a plain serial loop into a fresh buffer, as a C kernel would.
-fn reference_projection(positions: &[Point3<f32>], coefficients: [f64; 4]) -> Vec<Point3<f32>> {
-    let [a, b, c, d] = coefficients;
-    positions
-        .iter()
-        .map(|p| {
-            let (x, y, z) = (f64::from(p.x), f64::from(p.y), f64::from(p.z));
-            let t = a * x + b * y + c * z + d;
-            Point3::new((x - a * t) as f32, (y - b * t) as f32, (z - c * t) as f32)
-        })
-        .collect()
-}
-
 /// The reference filter: a plain serial loop pushing kept points.
 fn reference_filter(positions: &[Point3<f32>], coefficients: [f64; 4], threshold: f64) -> Vec<Point3<f32>> {
     let [a, b, c, d] = coefficients;
@@ -64,7 +51,9 @@ fn projection(c: &mut Criterion) {
         group.bench_with_input(
             BenchmarkId::new("reference serial loop", &label),
             &cloud,
-            |b, cloud| b.iter(|| reference_projection(black_box(cloud.positions()), coefficients)),
+            |b, cloud| {
+                b.iter(|| common::references::project_serially(black_box(cloud.positions()), coefficients))
+            },
         );
     }
     group.finish();
