@@ -5,7 +5,10 @@
 //! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; a second,
 //! coarser grid of whole cells sized for the points still pending (isolated
 //! ones) answers those, widening its search while few remain; a `kiddo` k-d
-//! tree answers whatever is left (clouds of very uneven density). Every
+//! tree answers whatever is left (clouds of very uneven density) and the
+//! points whose block held too many points to measure (an outlier beside a
+//! dense object, whose coarse cell holds the object), unless so few are
+//! left that measuring them costs less than building the tree. Every
 //! path measures the same f32 distances and sums them the same way
 //! ([`nearest::mean_root`]), so a point's mean does not depend on which
 //! path found it, and none depends on the thread count.
