@@ -12,46 +12,16 @@
 //! distance), as the `scene_zoo` bench: voxels of 5 spacings, RANSAC inliers
 //! within 3 with the SDK's early stop.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+#[path = "../tests/common/counting_allocator.rs"]
+mod counting_allocator;
 
 use vitreous::synthetic::Scene;
 use vitreous::{NeighborIndex, OutlierRemoval, PlaneSegmentation, PointCloud};
 
-/// The system allocator, counting the bytes live and their peak.
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: every call is forwarded unchanged to `System`, which upholds the
-// `GlobalAlloc` contract; the counters only observe the sizes.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-        PEAK.fetch_max(live, Ordering::Relaxed);
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
 /// Bytes per point of `points` that `skill` needs at its peak, output
 /// included.
 fn per_point<T>(points: usize, skill: impl FnOnce() -> T) -> f64 {
-    let before = LIVE.load(Ordering::Relaxed);
-    PEAK.store(before, Ordering::Relaxed);
-    let output = skill();
-    let peak = PEAK.load(Ordering::Relaxed) - before;
-    drop(output);
+    let (_, peak) = counting_allocator::peak_during(skill);
     peak as f64 / points as f64
 }
 

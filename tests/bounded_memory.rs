@@ -3,19 +3,14 @@
 //! (measured with a counting global allocator).
 
 mod common;
+#[path = "common/counting_allocator.rs"]
+mod counting_allocator;
 
-use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use vitreous::io::{LoadOptions, parse_point_cloud};
 
-/// The system allocator, counting the bytes live and their peak.
-struct Counting;
-
-static LIVE: AtomicUsize = AtomicUsize::new(0);
-static PEAK: AtomicUsize = AtomicUsize::new(0);
 /// One test at a time: the tests of this file share the counters, and one
 /// test's inputs must not count against another's measurement.
 static MEASURING: Mutex<()> = Mutex::new(());
@@ -29,36 +24,16 @@ fn exclusive() -> std::sync::MutexGuard<'static, ()> {
     guard
 }
 
-// SAFETY: every call is forwarded unchanged to `System`, which upholds the
-// `GlobalAlloc` contract; the counters only observe the sizes.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
-        PEAK.fetch_max(live, Ordering::Relaxed);
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static ALLOCATOR: Counting = Counting;
-
 /// Parses `bytes`, returning the result's error text (if any), the peak of
 /// bytes allocated meanwhile above what was live before, and the time taken.
 fn measure(bytes: &[u8]) -> (Option<String>, usize, Duration) {
-    let before = LIVE.load(Ordering::Relaxed);
-    PEAK.store(before, Ordering::Relaxed);
     let start = Instant::now();
-    let result = parse_point_cloud(bytes, &LoadOptions::default());
-    let elapsed = start.elapsed();
-    let peak = PEAK.load(Ordering::Relaxed) - before;
-    (result.err().map(|e| e.to_string()), peak, elapsed)
+    let (result, peak) = counting_allocator::peak_during(|| {
+        parse_point_cloud(bytes, &LoadOptions::default())
+            .err()
+            .map(|e| e.to_string())
+    });
+    (result, peak, start.elapsed())
 }
 
 /// The budget: a small multiple of the input plus a fixed allowance for the
