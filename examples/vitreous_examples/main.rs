@@ -28,6 +28,10 @@ struct Outcome {
     plane: Option<[f64; 4]>,
     message: String,
     /// Whether `--render` draws the result's normals.
+    #[cfg_attr(
+        not(feature = "render"),
+        allow(dead_code, reason = "only the render feature's pictures read it")
+    )]
     normal_lines: bool,
 }
 
