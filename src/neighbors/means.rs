@@ -162,6 +162,9 @@ fn search_coarser(
 /// The positions in `grid`'s order of the points whose ids are `ids`,
 /// ascending.
 fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
+    if ids.is_empty() {
+        return Vec::new();
+    }
     let mut is_wanted = vec![false; grid.ids().len()];
     for &id in ids {
         is_wanted[id as usize] = true;
