@@ -4,13 +4,14 @@
 use nalgebra::Point3;
 
 use crate::error::Result;
-use crate::kernel::finite::{first_non_finite, is_finite, is_non_finite};
+use crate::kernel::finite::{first_non_finite, is_finite};
 use crate::kernel::parallel;
 use crate::kernel::simd::{self, Kernel};
 
-/// Coordinates per block: sixteen points, so that lane `i` always holds axis
-/// `i % 3` and each lane keeps its own running minimum and maximum.
-const BLOCK_LEN: usize = 48;
+/// Coordinates per block: eight points, so that lane `i` always holds axis
+/// `i % 3` and each lane keeps its own running minimum and maximum, in three
+/// AVX2 registers per running value (sixteen points spilled them).
+const BLOCK_LEN: usize = 24;
 
 /// The per-axis minimum and maximum of the positions, in f64.
 ///
@@ -32,6 +33,12 @@ pub(crate) fn bounding_box(positions: &[Point3<f32>]) -> Result<([f64; 3], [f64;
     Ok((low, high))
 }
 
+/// The bits of an f32 but its sign.
+const MAGNITUDE: u32 = 0x7fff_ffff;
+
+/// The exponent bits of an f32, all set in infinities and NaNs.
+const EXPONENT: u32 = 0x7f80_0000;
+
 /// The per-axis bounds of a run of `x, y, z` coordinates, or `None` when one
 /// of them is not finite.
 struct ChunkBounds<'a> {
@@ -45,22 +52,26 @@ impl Kernel for ChunkBounds<'_> {
     fn run(self) -> Self::Output {
         let mut low = [f32::INFINITY; BLOCK_LEN];
         let mut high = [f32::NEG_INFINITY; BLOCK_LEN];
-        let mut non_finite = [false; BLOCK_LEN];
+        // `f32::min` and `max` (not a comparison and select, which compiled
+        // to masked stores four times slower), and the largest magnitude's
+        // bits per lane: a coordinate is not finite exactly when its
+        // magnitude's bits reach the exponent mask.
+        let mut magnitude = [0u32; BLOCK_LEN];
         let (blocks, tail) = self.coordinates.as_chunks::<BLOCK_LEN>();
         for block in blocks {
             for lane in 0..BLOCK_LEN {
                 let value = block[lane];
-                low[lane] = if value < low[lane] { value } else { low[lane] };
-                high[lane] = if value > high[lane] { value } else { high[lane] };
-                non_finite[lane] |= is_non_finite(value);
+                low[lane] = low[lane].min(value);
+                high[lane] = high[lane].max(value);
+                magnitude[lane] = magnitude[lane].max(value.to_bits() & MAGNITUDE);
             }
         }
         for (lane, &value) in tail.iter().enumerate() {
             low[lane] = low[lane].min(value);
             high[lane] = high[lane].max(value);
-            non_finite[lane] |= is_non_finite(value);
+            magnitude[lane] = magnitude[lane].max(value.to_bits() & MAGNITUDE);
         }
-        if non_finite.contains(&true) {
+        if magnitude.iter().any(|&bits| bits >= EXPONENT) {
             return None;
         }
         let axis_bounds = |lanes: &[f32; BLOCK_LEN], pick: fn(f32, f32) -> f32| {

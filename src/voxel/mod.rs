@@ -9,11 +9,11 @@ mod assembly;
 mod grid;
 mod sums;
 
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use self::assembly::{FinishedShard, assemble};
 use self::grid::{DenseGrid, Grid, INDEX_BITS};
-use self::sums::{Member, ShardSums, SumHashed, sum_dense};
+use self::sums::{CarriedNormal, Member, ShardSums, SumHashed, sum_dense};
 use crate::check;
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
@@ -41,7 +41,7 @@ impl PointCloud {
     /// deterministic: voxels in the order of their first point in the input.
     /// Sums are in f64, so centroids are exact to f32 rounding however many
     /// points a voxel holds. Working memory beyond the cloud is a 20-byte
-    /// record of each point, then the voxels' sums.
+    /// record of each point (32 bytes with normals), then the voxels' sums.
     ///
     /// # Errors
     /// `voxel_size` not finite or `<= 0`, or so small that a voxel index
@@ -81,12 +81,22 @@ impl PointCloud {
 
     /// Every shard's voxels, finished.
     fn voxels(&self, layout: Layout) -> Vec<FinishedShard> {
+        if self.normals().is_some() {
+            self.voxels_carrying::<Vector3<f32>>(layout)
+        } else {
+            self.voxels_carrying::<()>(layout)
+        }
+    }
+
+    /// Every shard's voxels, finished, their members carrying `N` of their
+    /// normals.
+    fn voxels_carrying<N: CarriedNormal>(&self, layout: Layout) -> Vec<FinishedShard> {
         let normals = self.normals();
         match layout {
             Layout::Dense(grid) => {
-                self.sum_shards(&grid, |members, shard| sum_dense(members, shard, &grid, normals))
+                self.sum_shards::<N, _, _>(&grid, |members, shard| sum_dense(members, shard, &grid, normals))
             }
-            Layout::Hashed(grid) => self.sum_shards(&grid, |members, shard| {
+            Layout::Hashed(grid) => self.sum_shards::<N, _, _>(&grid, |members, shard| {
                 simd::dispatch(SumHashed {
                     grid: &grid,
                     members,
@@ -99,15 +109,16 @@ impl PointCloud {
 
     /// The points scattered to their shards by `layout`, and each shard's
     /// voxels summed by `sum` and finished, in parallel.
-    fn sum_shards<'a, S, F>(&'a self, layout: &S, sum: F) -> Vec<FinishedShard>
+    fn sum_shards<'a, N, S, F>(&'a self, layout: &S, sum: F) -> Vec<FinishedShard>
     where
+        N: CarriedNormal,
         S: ShardOf<Item = Point3<f32>>,
-        F: Fn(&Shards<Member>, usize) -> ShardSums<'a> + Sync + Send,
+        F: Fn(&Shards<Member<N>>, usize) -> ShardSums<'a> + Sync + Send,
     {
-        let colors = self.colors();
+        let (normals, colors) = (self.normals(), self.colors());
         let members = Shards::scatter(self.positions(), layout, |index, &position, cell| {
             let color = colors.map_or([0; 3], |colors| colors[index]);
-            Member::new(index, position, color, cell)
+            Member::new(index, position, N::of(normals, index), color, cell)
         });
         parallel::map_parts((0..SHARDS).collect(), |_, shard| {
             sum(&members, shard).finish(colors.is_some())

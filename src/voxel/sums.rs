@@ -17,11 +17,12 @@ const BLOCK_LEN: usize = 16;
 /// A member's index is its offset within its work unit.
 const _: () = assert!(shards::UNIT_LEN <= 1 << 16);
 
-/// A point as its shard sees it (20 bytes): what the shard needs to sum, so
-/// that it gathers nothing back from the cloud but normals.
+/// A point as its shard sees it (20 bytes, 32 with a normal): what the
+/// shard needs to sum, so that it gathers nothing back from the cloud.
 #[derive(Clone, Copy, Zeroable)]
-pub(super) struct Member {
+pub(super) struct Member<N: CarriedNormal> {
     position: Point3<f32>,
+    normal: N,
     color: [u8; 3],
     /// The point's index less that of its work unit's first point.
     offset: u16,
@@ -29,17 +30,52 @@ pub(super) struct Member {
     cell: u16,
 }
 
-impl Member {
+impl<N: CarriedNormal> Member<N> {
     /// The point at `index`, in cell `cell` of its shard's run if the grid is
     /// dense.
     #[inline(always)]
-    pub(super) fn new(index: usize, position: Point3<f32>, color: [u8; 3], cell: u16) -> Self {
+    pub(super) fn new(index: usize, position: Point3<f32>, normal: N, color: [u8; 3], cell: u16) -> Self {
         Member {
             position,
+            normal,
             color,
             offset: (index % shards::UNIT_LEN) as u16,
             cell,
         }
+    }
+}
+
+/// What a [`Member`] carries of its point's normal: nothing for a cloud
+/// without normals, the normal itself otherwise. A shard reads its members
+/// in order; gathering each normal back from the cloud instead missed the
+/// cache on nearly every point and took half the time of a cloud with
+/// normals.
+pub(super) trait CarriedNormal: Copy + Zeroable + Send + Sync {
+    /// The normal of the point at `index` of a cloud with `normals` (those
+    /// of a cloud that has them, for [`Vector3`]).
+    fn of(normals: Option<&[Vector3<f32>]>, index: usize) -> Self;
+
+    /// Adds the normal to `sums[slot]`.
+    fn add_to(self, sums: &mut [Vector3<f64>], slot: usize);
+}
+
+impl CarriedNormal for () {
+    #[inline(always)]
+    fn of(_: Option<&[Vector3<f32>]>, _: usize) {}
+
+    #[inline(always)]
+    fn add_to(self, _: &mut [Vector3<f64>], _: usize) {}
+}
+
+impl CarriedNormal for Vector3<f32> {
+    #[inline(always)]
+    fn of(normals: Option<&[Vector3<f32>]>, index: usize) -> Self {
+        normals.map_or_else(Vector3::zeros, |normals| normals[index])
+    }
+
+    #[inline(always)]
+    fn add_to(self, sums: &mut [Vector3<f64>], slot: usize) {
+        sums[slot] += self.cast::<f64>();
     }
 }
 
@@ -84,25 +120,23 @@ impl<'a> ShardSums<'a> {
         self.voxels.len() - 1
     }
 
-    /// Adds `member`, the point at `index`, to the voxel in `slot`.
+    /// Adds `member` to the voxel in `slot`.
     #[inline(always)]
-    fn add(&mut self, slot: usize, member: &Member, index: usize) {
+    fn add<N: CarriedNormal>(&mut self, slot: usize, member: &Member<N>) {
         let voxel = &mut self.voxels[slot];
         voxel.count += 1;
         voxel.position += member.position.coords.cast::<f64>();
         for (sum, channel) in voxel.color.iter_mut().zip(member.color) {
             *sum += u64::from(channel);
         }
-        if let Some(normals) = self.normals {
-            self.normal_sums[slot] += normals[index].cast::<f64>();
-        }
+        member.normal.add_to(&mut self.normal_sums, slot);
     }
 }
 
 /// The voxels of shard `shard` of a [`DenseGrid`]: each member's cell number
 /// looks its voxel up in a table of the shard's run of cells.
-pub(super) fn sum_dense<'a>(
-    members: &Shards<Member>,
+pub(super) fn sum_dense<'a, N: CarriedNormal>(
+    members: &Shards<Member<N>>,
     shard: usize,
     grid: &DenseGrid,
     normals: Option<&'a [Vector3<f32>]>,
@@ -119,7 +153,7 @@ pub(super) fn sum_dense<'a>(
             if *slot == u16::MAX {
                 *slot = sums.open(index) as u16;
             }
-            sums.add(usize::from(*slot), member, index);
+            sums.add(usize::from(*slot), member);
         }
     }
     sums
@@ -127,21 +161,24 @@ pub(super) fn sum_dense<'a>(
 
 /// The voxels of one shard of hashed voxels, found in a hash table by their
 /// cells, worked out again a block of members at a time.
-pub(super) struct SumHashed<'a, 'b> {
+pub(super) struct SumHashed<'a, 'b, N: CarriedNormal> {
     pub(super) grid: &'b Grid,
-    pub(super) members: &'b Shards<Member>,
+    pub(super) members: &'b Shards<Member<N>>,
     pub(super) shard: usize,
     /// The cloud's normals, which the sums keep.
     pub(super) normals: Option<&'a [Vector3<f32>]>,
 }
 
-impl<'a> Kernel for SumHashed<'a, '_> {
+impl<'a, N: CarriedNormal> Kernel for SumHashed<'a, '_, N> {
     type Output = ShardSums<'a>;
 
     #[inline(always)]
     fn run(self) -> ShardSums<'a> {
         let mut sums = ShardSums::new(self.normals);
-        let mut slots = HashTable::with_capacity(self.members.len(self.shard) / 4);
+        let mut slots = HashedSlots {
+            table: HashTable::with_capacity(self.members.len(self.shard) / 4),
+            last: None,
+        };
         for (first, run) in self.members.runs(self.shard) {
             let (blocks, tail) = run.as_chunks::<BLOCK_LEN>();
             for block in blocks {
@@ -152,39 +189,59 @@ impl<'a> Kernel for SumHashed<'a, '_> {
                     *hash = table_hash(*cell);
                 }
                 for ((member, &cell), &hash) in block.iter().zip(&cells).zip(&hashes) {
-                    add_hashed(&mut sums, &mut slots, member, first, cell, hash);
+                    slots.add(&mut sums, member, first, cell, hash);
                 }
             }
             for member in tail {
                 let cell = self.grid.cell(&member.position);
-                add_hashed(&mut sums, &mut slots, member, first, cell, table_hash(cell));
+                slots.add(&mut sums, member, first, cell, table_hash(cell));
             }
         }
         sums
     }
 }
 
-/// Adds `member` of the unit starting at `first` to the voxel of `cell`
-/// (whose [`table_hash`] is `hash`), which `slots` finds.
-#[inline(always)]
-fn add_hashed(
-    sums: &mut ShardSums,
-    slots: &mut HashTable<([u32; 3], u32)>,
-    member: &Member,
-    first: usize,
-    cell: [u32; 3],
-    hash: u64,
-) {
-    let index = first + usize::from(member.offset);
-    let slot = match slots.find(hash, |&(known, _)| known == cell) {
-        Some(&(_, slot)) => slot as usize,
-        None => {
-            let slot = sums.open(index);
-            slots.insert_unique(hash, (cell, slot as u32), |&(known, _)| table_hash(known));
-            slot
-        }
-    };
-    sums.add(slot, member, index);
+/// Where a shard's hashed voxels are among its sums.
+struct HashedSlots {
+    /// Each voxel's cell and slot.
+    table: HashTable<([u32; 3], u32)>,
+    /// The cell and slot of the last member's voxel: in a cloud in scan
+    /// order (depth cameras, lidar rings) most members of a shard fall in
+    /// the voxel of the member before them, and a comparison costs less
+    /// than a probe of the table.
+    last: Option<([u32; 3], u32)>,
+}
+
+impl HashedSlots {
+    /// Adds `member` of the unit starting at `first` to the voxel of `cell`
+    /// (whose [`table_hash`] is `hash`), opening it if it is new.
+    #[inline(always)]
+    fn add<N: CarriedNormal>(
+        &mut self,
+        sums: &mut ShardSums,
+        member: &Member<N>,
+        first: usize,
+        cell: [u32; 3],
+        hash: u64,
+    ) {
+        let slot = match self.last {
+            Some((last, slot)) if last == cell => slot,
+            _ => {
+                let slot = match self.table.find(hash, |&(known, _)| known == cell) {
+                    Some(&(_, slot)) => slot,
+                    None => {
+                        let slot = sums.open(first + usize::from(member.offset)) as u32;
+                        self.table
+                            .insert_unique(hash, (cell, slot), |&(known, _)| table_hash(known));
+                        slot
+                    }
+                };
+                self.last = Some((cell, slot));
+                slot
+            }
+        };
+        sums.add(slot as usize, member);
+    }
 }
 
 /// The hash of a voxel in its shard's table: [`shards::shard_of_words`]'s
