@@ -20,7 +20,7 @@ const _: () = assert!(shards::UNIT_LEN <= 1 << 16);
 /// A point as its shard sees it (20 bytes, 32 with a normal): what the
 /// shard needs to sum, so that it gathers nothing back from the cloud.
 #[derive(Clone, Copy, Zeroable)]
-pub(super) struct Member<N: CarriedNormal> {
+pub(super) struct Member<N> {
     position: Point3<f32>,
     normal: N,
     color: [u8; 3],
