@@ -273,22 +273,25 @@ impl<'a> NeighborIndex<'a> {
         found: &mut Vec<Neighbor>,
     ) -> bool {
         for radius in 1..=MAX_BLOCK_RADIUS {
-            scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, f32::INFINITY);
-            let keys = &mut scratch.keys;
+            // Only the points surely nearer than every point outside the
+            // block can settle the query: k of them settle it, and the rest
+            // of the block is never ranked (most of it, as the ball inside
+            // a block is a fraction of its volume).
             let covers = self.grid.block_covers_grid(cell, radius);
-            if keys.len() < k {
-                if covers {
-                    break;
-                }
-                continue;
-            }
-            select_nearest(keys, k);
-            let inside = inside_distance(query, &self.grid.block_faces(cell, radius)).max(0.0);
-            let limit = squared_limit(inside);
-            let farthest = f32::from_bits((keys[k - 1] >> 32) as u32);
-            if covers || farthest <= limit {
+            let limit = if covers {
+                f32::INFINITY
+            } else {
+                squared_limit(inside_distance(query, &self.grid.block_faces(cell, radius)).max(0.0))
+            };
+            scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, limit);
+            let keys = &mut scratch.keys;
+            if keys.len() >= k {
+                select_nearest(keys, k);
                 found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
                 return true;
+            }
+            if covers {
+                break;
             }
         }
         false
