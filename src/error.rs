@@ -57,6 +57,18 @@ pub enum Error {
         len: usize,
     },
 
+    /// A mesh's vertex or triangle that the mesh cannot hold: a non-finite
+    /// vertex, a triangle referring past the vertices.
+    #[error("mesh {element} {index} {reason}")]
+    InvalidMesh {
+        /// `vertex` or `triangle`.
+        element: &'static str,
+        /// Its index.
+        index: usize,
+        /// What is wrong with it, with the values.
+        reason: String,
+    },
+
     /// The operation needs at least one point.
     #[error("point_cloud is empty: {operation} needs at least one point")]
     EmptyCloud {
@@ -165,6 +177,15 @@ impl Error {
     pub(crate) fn rerun(error: impl std::error::Error + Send + Sync + 'static) -> Self {
         Error::Rerun {
             source: Box::new(error),
+        }
+    }
+
+    /// An [`Error::InvalidMesh`] of the mesh's `element` at `index`.
+    pub(crate) fn mesh(element: &'static str, index: usize, reason: impl Into<String>) -> Self {
+        Error::InvalidMesh {
+            element,
+            index,
+            reason: reason.into(),
         }
     }
 

@@ -138,6 +138,7 @@ mod features;
 mod hull;
 pub mod io;
 mod kernel;
+mod mesh;
 mod neighbors;
 mod noise;
 mod normals;
@@ -167,6 +168,7 @@ pub use features::descriptors::Descriptors;
 pub use features::fpfh::Fpfh;
 pub use features::matching::{DescribedPoints, FeatureMatching};
 pub use hull::ConvexHull;
+pub use mesh::TriangleMesh;
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
@@ -183,10 +185,11 @@ pub use registration::teaser::{
     CorrespondenceFit, MAX_TEASER_CORRESPONDENCES, TeaserPlusPlus, TeaserRegistration,
 };
 pub use sdk::{
-    PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
+    IDENTITY, PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
     calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
-    cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, estimate_principal_axes,
+    cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, create_cylinder_mesh,
+    create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
     estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
     filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
     filter_point_cloud_using_oriented_bounding_box, filter_point_cloud_using_pass_through_filter,

@@ -7,6 +7,7 @@ mod camera;
 mod features;
 mod geometry;
 mod global_registration;
+mod mesh;
 mod neighborhoods;
 mod oriented;
 mod pipeline;
@@ -27,6 +28,7 @@ pub use geometry::{
 pub use global_registration::{
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_teaserplusplus,
 };
+pub use mesh::{IDENTITY, create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh};
 pub use neighborhoods::{
     cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,
     estimate_principal_axis_within_radius, filter_point_cloud_using_radius_outlier_removal,

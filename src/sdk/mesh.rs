@@ -1,0 +1,152 @@
+//! The SDK's mesh primitives: each built at the origin by its idiomatic
+//! constructor, then moved by `transformation_matrix`, then given vertex
+//! normals when asked (computed after the move, so they are exact for the
+//! moved mesh).
+
+use crate::error::Result;
+use crate::mesh::TriangleMesh;
+use crate::transform::AffineTransform;
+
+/// The 4x4 identity, row-major: the SDK's default `transformation_matrix`
+/// (`np.eye(4)`).
+///
+/// ```
+/// assert_eq!(vitreous::IDENTITY[3], [0.0, 0.0, 0.0, 1.0]);
+/// ```
+pub const IDENTITY: [[f64; 4]; 4] = [
+    [1.0, 0.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0, 0.0],
+    [0.0, 0.0, 1.0, 0.0],
+    [0.0, 0.0, 0.0, 1.0],
+];
+
+/// `mesh` moved by the row-major `transformation_matrix`, with vertex
+/// normals if `compute_vertex_normals`.
+fn posed(
+    mesh: TriangleMesh,
+    transformation_matrix: [[f64; 4]; 4],
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    let mut mesh = mesh.transformed(&AffineTransform::from_rows(transformation_matrix)?);
+    if compute_vertex_normals {
+        mesh.compute_vertex_normals();
+    }
+    Ok(mesh)
+}
+
+/// The SDK's `create_cylinder_mesh`: [`TriangleMesh::cylinder`], both ends
+/// capped when `retain_base` (the SDK names only the bottom; vitreous caps
+/// both, so the solid is closed, and leaves an open tube otherwise), then
+/// vertices within `vertex_tolerance` merged
+/// ([`TriangleMesh::merge_close_vertices`]; the tessellation has none
+/// closer than its shortest edge) and `transformation_matrix` applied.
+/// The SDK's defaults: radius 0.01, height 0.02, resolutions 20 and 4, no
+/// base, tolerance 1e-6, identity, normals computed.
+///
+/// # Errors
+/// As [`TriangleMesh::cylinder`]; `vertex_tolerance` not finite and
+/// `>= 0` (the SDK's server refuses 0; vitreous merges exact duplicates
+/// only then); `transformation_matrix` not an invertible affine matrix.
+///
+/// ```
+/// let can = vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, vitreous::IDENTITY, true)?;
+/// assert!(can.is_watertight());
+/// assert!(vitreous::create_cylinder_mesh(0.01, 0.02, 2, 4, true, 1e-6, vitreous::IDENTITY, true).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+#[allow(clippy::too_many_arguments)]
+pub fn create_cylinder_mesh(
+    radius: f64,
+    height: f64,
+    radial_resolution: usize,
+    height_resolution: usize,
+    retain_base: bool,
+    vertex_tolerance: f64,
+    transformation_matrix: [[f64; 4]; 4],
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    let cylinder = TriangleMesh::cylinder(radius, height, radial_resolution, height_resolution, retain_base)?
+        .merge_close_vertices(vertex_tolerance)?;
+    posed(cylinder, transformation_matrix, compute_vertex_normals)
+}
+
+/// The SDK's `create_plane_mesh`: a thin box ([`TriangleMesh::cuboid`])
+/// centred at the origin, then `transformation_matrix` applied. The SDK's
+/// defaults: identity, 1 x 1 x 0.01, normals computed.
+///
+/// # Errors
+/// As [`TriangleMesh::cuboid`]; `transformation_matrix` not an invertible
+/// affine matrix.
+///
+/// ```
+/// let mut rows = vitreous::IDENTITY;
+/// rows[2][3] = 5.0;
+/// let plane = vitreous::create_plane_mesh(rows, 1.0, 1.0, 0.01, true)?;
+/// assert!(plane.vertices().iter().all(|v| (v.z - 5.0).abs() <= 0.005 + 1e-6));
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn create_plane_mesh(
+    transformation_matrix: [[f64; 4]; 4],
+    x_dimension: f64,
+    y_dimension: f64,
+    z_dimension: f64,
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    let cuboid = TriangleMesh::cuboid(x_dimension, y_dimension, z_dimension)?;
+    posed(cuboid, transformation_matrix, compute_vertex_normals)
+}
+
+/// The SDK's `create_sphere_mesh`: [`TriangleMesh::sphere`] (a UV sphere;
+/// the SDK's "vertices around the sphere" is the number of edges from pole
+/// to pole, half the vertices around the equator, as in Open3D), then
+/// `transformation_matrix` applied. The SDK's defaults: identity, radius
+/// 0.01, resolution 20, normals computed.
+///
+/// # Errors
+/// As [`TriangleMesh::sphere`]; `transformation_matrix` not an invertible
+/// affine matrix.
+///
+/// ```
+/// let ball = vitreous::create_sphere_mesh(vitreous::IDENTITY, 0.01, 20, true)?;
+/// assert!(ball.is_watertight());
+/// assert!(vitreous::create_sphere_mesh(vitreous::IDENTITY, 0.01, 2, true).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn create_sphere_mesh(
+    transformation_matrix: [[f64; 4]; 4],
+    radius: f64,
+    resolution: usize,
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    posed(
+        TriangleMesh::sphere(radius, resolution)?,
+        transformation_matrix,
+        compute_vertex_normals,
+    )
+}
+
+/// The SDK's `create_torus_mesh`: [`TriangleMesh::torus`], then
+/// `transformation_matrix` applied. The SDK's defaults: identity, radii
+/// 0.01 and 0.005, resolutions 20 and 10, normals computed.
+///
+/// # Errors
+/// As [`TriangleMesh::torus`]; `transformation_matrix` not an invertible
+/// affine matrix.
+///
+/// ```
+/// let ring = vitreous::create_torus_mesh(vitreous::IDENTITY, 0.01, 0.005, 20, 10, true)?;
+/// assert!(ring.is_watertight());
+/// assert!(vitreous::create_torus_mesh(vitreous::IDENTITY, 0.01, 0.01, 20, 10, true).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn create_torus_mesh(
+    transformation_matrix: [[f64; 4]; 4],
+    torus_radius: f64,
+    tube_radius: f64,
+    radial_resolution: usize,
+    tubular_resolution: usize,
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    let torus = TriangleMesh::torus(torus_radius, tube_radius, radial_resolution, tubular_resolution)?;
+    posed(torus, transformation_matrix, compute_vertex_normals)
+}
