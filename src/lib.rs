@@ -65,12 +65,14 @@
 //! | registration | [`register_point_clouds_using_cuboid_translation_sampler_icp`] | [`PointCloud::register_by_translation_sampling`] with [`TranslationSampling`] |
 //! | registration | [`register_point_clouds_using_fast_global_registration`] | [`PointCloud::register_fast_global`] with [`FastGlobalRegistration`] |
 //! | registration | [`register_point_clouds_using_teaserplusplus`] | [`PointCloud::register_teaser`] with [`TeaserPlusPlus`], giving a [`TeaserRegistration`]; [`TeaserPlusPlus::solve`] on given correspondences |
+//! | meshes | [`create_cylinder_mesh`], [`create_plane_mesh`], [`create_sphere_mesh`], [`create_torus_mesh`] | [`TriangleMesh::cylinder`], [`TriangleMesh::cuboid`], [`TriangleMesh::sphere`], [`TriangleMesh::torus`], then [`TriangleMesh::transformed`] and [`TriangleMesh::compute_vertex_normals`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
 //! Building blocks: [`PointCloud`] (positions, optional normals and colours,
 //! always of one length), [`Plane`] (always a unit normal),
-//! [`Partition`] (both sides of a filter), [`Error`] and [`Result`],
+//! [`Partition`] (both sides of a filter), [`TriangleMesh`] (checked
+//! triangles, area, volume, closedness), [`Error`] and [`Result`],
 //! [`synthetic`] (the seeded scenes of the examples, tests and benches).
 //!
 //! ## Conventions

@@ -15,6 +15,7 @@ use std::time::Instant;
 mod camera;
 mod features;
 mod geometry;
+mod meshes;
 mod neighborhoods;
 mod plane;
 mod registration;
@@ -144,6 +145,7 @@ fn entries() -> impl Iterator<Item = &'static Entry> {
         .chain(neighborhoods::ENTRIES)
         .chain(features::ENTRIES)
         .chain(registration::ENTRIES)
+        .chain(meshes::ENTRIES)
 }
 
 fn list_entries(unknown: &str) {
