@@ -66,6 +66,8 @@
 //! | registration | [`register_point_clouds_using_fast_global_registration`] | [`PointCloud::register_fast_global`] with [`FastGlobalRegistration`] |
 //! | registration | [`register_point_clouds_using_teaserplusplus`] | [`PointCloud::register_teaser`] with [`TeaserPlusPlus`], giving a [`TeaserRegistration`]; [`TeaserPlusPlus::solve`] on given correspondences |
 //! | meshes | [`create_cylinder_mesh`], [`create_plane_mesh`], [`create_sphere_mesh`], [`create_torus_mesh`] | [`TriangleMesh::cylinder`], [`TriangleMesh::cuboid`], [`TriangleMesh::sphere`], [`TriangleMesh::torus`], then [`TriangleMesh::transformed`] and [`TriangleMesh::compute_vertex_normals`] |
+//! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
+//! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
@@ -194,13 +196,15 @@ pub use sdk::{
     create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
     estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
     filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
-    filter_point_cloud_using_oriented_bounding_box, filter_point_cloud_using_pass_through_filter,
+    filter_point_cloud_using_mesh_convex_hull, filter_point_cloud_using_oriented_bounding_box,
+    filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,
     filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
     filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
-    project_point_cloud_to_plane_defined_by_point_normal, register_point_clouds_using_centroid_translation,
+    project_point_cloud_to_plane_defined_by_point_normal, reconstruct_mesh_using_convex_hull,
+    register_point_clouds_using_centroid_translation,
     register_point_clouds_using_cuboid_translation_sampler_icp,
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_point_to_plane_icp,
     register_point_clouds_using_point_to_point_icp, register_point_clouds_using_rotation_sampler_icp,

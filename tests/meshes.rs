@@ -264,3 +264,103 @@ proptest! {
         prop_assert!(near(moved.volume().unwrap(), expected, 1e-4));
     }
 }
+
+#[test]
+fn the_hull_mesh_is_closed_and_holds_every_point() {
+    let scene = vitreous::synthetic::tabletop_cans(20_000, 4);
+    let mesh = vitreous::reconstruct_mesh_using_convex_hull(&scene, false).unwrap();
+    let hull = scene.convex_hull().unwrap();
+    assert!(mesh.is_watertight() && mesh.is_orientable());
+    assert!(near(mesh.volume().unwrap(), hull.volume(), 1e-9));
+    // The hull's own vertices and the points on its faces are inside
+    // within the SDK's default tolerance (the plane test rounds; with a
+    // tolerance of 0 some of them fall a rounding error outside).
+    let inside = scene.hull_indices(&[hull], true, 0.0, 1e-9).unwrap();
+    assert_eq!(inside.len(), scene.len());
+    let flat = vitreous::PointCloud::new(
+        (0..10)
+            .map(|i| Point3::new(i as f32, (i * i) as f32, 0.0))
+            .collect(),
+    );
+    assert!(matches!(
+        vitreous::reconstruct_mesh_using_convex_hull(&flat, true),
+        Err(Error::Degenerate { .. })
+    ));
+}
+
+#[test]
+fn the_hull_crop_checks_its_parameters() {
+    let scene = vitreous::synthetic::tabletop_cans(2_000, 4);
+    let can = TriangleMesh::cylinder(10.0, 10.0, 12, 1, true).unwrap();
+    let crop = |meshes: &[TriangleMesh],
+                poses: Option<&[[[f64; 4]; 4]]>,
+                mode: &str,
+                padding: f64,
+                tolerance: f64| {
+        match vitreous::filter_point_cloud_using_mesh_convex_hull(
+            &scene, meshes, poses, mode, padding, tolerance,
+        ) {
+            Err(Error::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        }
+    };
+    let one = std::slice::from_ref(&can);
+    assert_eq!(crop(one, None, "inside", 0.0, 1e-9), "mode");
+    assert_eq!(
+        crop(one, Some(&[IDENTITY, IDENTITY]), "include", 0.0, 1e-9),
+        "transformations"
+    );
+    assert_eq!(crop(one, None, "include", f64::NAN, 1e-9), "padding");
+    assert_eq!(crop(one, None, "include", 0.0, -1.0), "tolerance");
+    let square = TriangleMesh::cuboid(1.0, 1.0, 1.0).unwrap();
+    let flat = TriangleMesh::new(square.vertices()[..4].to_vec(), vec![[0, 1, 2], [1, 3, 2]]).unwrap();
+    assert_eq!(crop(&[can.clone(), flat], None, "include", 0.0, 1e-9), "meshes");
+    let everything =
+        vitreous::filter_point_cloud_using_mesh_convex_hull(&scene, &[], None, "exclude", 0.0, 1e-9).unwrap();
+    assert_eq!(everything, scene);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// A posed box's padded hull against the slow test in the box's own
+    /// frame: inside when every local coordinate is within half the
+    /// dimension plus the padding (which is what moving each face plane
+    /// outward does to a box).
+    #[test]
+    fn the_hull_crop_matches_a_posed_box(
+        points in prop::collection::vec(prop::array::uniform3(-6.0f32..6.0), 1..300),
+        dimensions in prop::array::uniform3(0.5f64..6.0),
+        angles in prop::array::uniform3(-3.0f64..3.0),
+        shift in prop::array::uniform3(-2.0f64..2.0),
+        padding in -0.2f64..1.0,
+        include in any::<bool>(),
+    ) {
+        let rotation = nalgebra::Rotation3::from_euler_angles(angles[0], angles[1], angles[2]);
+        let mut rows = IDENTITY;
+        for row in 0..3 {
+            for column in 0..3 {
+                rows[row][column] = rotation[(row, column)];
+            }
+            rows[row][3] = shift[row];
+        }
+        let cloud = vitreous::PointCloud::new(points.iter().map(|&p| Point3::from(p)).collect());
+        let boxed = TriangleMesh::cuboid(dimensions[0], dimensions[1], dimensions[2]).unwrap();
+        let mode = if include { "include" } else { "exclude" };
+        let kept = vitreous::filter_point_cloud_using_mesh_convex_hull(&cloud, &[boxed], Some(&[rows]), mode, padding, 0.0).unwrap();
+        let mut expected = Vec::new();
+        let mut margins = Vec::new();
+        for point in cloud.positions() {
+            let local = rotation.inverse() * (point.coords.cast::<f64>() - Vector3::from(shift));
+            let margin = (0..3).map(|axis| local[axis].abs() - (dimensions[axis] / 2.0 + padding)).fold(f64::NEG_INFINITY, f64::max);
+            margins.push(margin);
+            if (margin <= 0.0) == include {
+                expected.push(*point);
+            }
+        }
+        // Points within rounding of a face may go either way.
+        if margins.iter().all(|margin| margin.abs() > 1e-9) {
+            prop_assert_eq!(kept.positions(), &expected[..]);
+        }
+    }
+}

@@ -1,10 +1,11 @@
-//! The mesh primitives' entries: each builds the SDK docs' shape (the input
-//! cloud is not read) and logs its size, area and volume; `--output` saves
-//! the mesh's vertices with their normals.
+//! The mesh entries: the primitives build the SDK docs' shape (the input
+//! cloud is not read) and log its size, area and volume, `--output` saving
+//! the mesh's vertices with their normals; the convex-hull entries work on
+//! the input cloud.
 
 use vitreous::{IDENTITY, PointCloud, Result, TriangleMesh};
 
-use crate::{CANS, Entry, cloud_with_message};
+use crate::{CANS, Entry, cloud_only, cloud_with_message};
 
 pub const ENTRIES: &[Entry] = &[
     Entry {
@@ -30,6 +31,34 @@ pub const ENTRIES: &[Entry] = &[
         name: "create_torus_mesh",
         sample: CANS,
         run: |_| described(vitreous::create_torus_mesh(IDENTITY, 0.01, 0.005, 20, 10, true)?),
+    },
+    Entry {
+        name: "reconstruct_mesh_using_convex_hull",
+        sample: CANS,
+        run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),
+    },
+    Entry {
+        name: "filter_point_cloud_using_mesh_convex_hull",
+        sample: CANS,
+        run: |cloud| {
+            // A sphere of a fifth of the cloud's extent at its centroid,
+            // grown by 1% of the extent: the points around it are kept.
+            let aabb = cloud.axis_aligned_bounding_box()?;
+            let extent = (aabb.max() - aabb.min()).norm();
+            let centre = cloud.centroid()?;
+            let mut pose = IDENTITY;
+            (0..3).for_each(|axis| pose[axis][3] = centre[axis]);
+            let sphere = vitreous::create_sphere_mesh(IDENTITY, extent / 10.0, 20, false)?;
+            let kept = vitreous::filter_point_cloud_using_mesh_convex_hull(
+                cloud,
+                &[sphere],
+                Some(&[pose]),
+                "exclude",
+                extent / 100.0,
+                1e-9,
+            )?;
+            Ok(cloud_only(kept, "Kept outside the sphere's hull:"))
+        },
     },
 ];
 

@@ -1,9 +1,10 @@
-//! The SDK's mesh primitives: each built at the origin by its idiomatic
-//! constructor, then moved by `transformation_matrix`, then given vertex
-//! normals when asked (computed after the move, so they are exact for the
-//! moved mesh).
+//! The SDK's mesh skills. The primitives are each built at the origin by
+//! their idiomatic constructor, then moved by `transformation_matrix`, then
+//! given vertex normals when asked (computed after the move, so they are
+//! exact for the moved mesh); then the convex-hull mesh and crop.
 
-use crate::error::Result;
+use crate::cloud::PointCloud;
+use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
 use crate::transform::AffineTransform;
 
@@ -149,4 +150,102 @@ pub fn create_torus_mesh(
 ) -> Result<TriangleMesh> {
     let torus = TriangleMesh::torus(torus_radius, tube_radius, radial_resolution, tubular_resolution)?;
     posed(torus, transformation_matrix, compute_vertex_normals)
+}
+
+/// The SDK's `reconstruct_mesh_using_convex_hull`: the convex hull of the
+/// positions ([`PointCloud::convex_hull`]) as a closed mesh oriented
+/// outward ([`ConvexHull::to_mesh`](crate::ConvexHull::to_mesh)).
+/// `joggle_inputs` changes nothing: the hull is built on exact predicates,
+/// so duplicate and coplanar points need no random perturbation (which
+/// would move the vertices off the input points); points spanning no
+/// volume are an error either way, as their hull has no inside.
+///
+/// # Errors
+/// As [`PointCloud::convex_hull`]: an empty cloud, a non-finite position,
+/// fewer than four points or all coplanar.
+///
+/// ```
+/// let scene = vitreous::synthetic::tabletop_cans(5_000, 1);
+/// let hull = vitreous::reconstruct_mesh_using_convex_hull(&scene, false)?;
+/// assert!(hull.is_watertight());
+/// assert_eq!(hull, vitreous::reconstruct_mesh_using_convex_hull(&scene, true)?);
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn reconstruct_mesh_using_convex_hull(
+    point_cloud: &PointCloud,
+    joggle_inputs: bool,
+) -> Result<TriangleMesh> {
+    let _ = joggle_inputs;
+    Ok(point_cloud.convex_hull()?.to_mesh())
+}
+
+/// The SDK's `filter_point_cloud_using_mesh_convex_hull`: the points inside
+/// (`mode` `"include"`) or outside (`"exclude"`, the SDK's default) the
+/// convex hull of every mesh, each mesh posed by its matrix of
+/// `transformations` (`point_cloud_T_mesh`, row-major; `None` for the
+/// identity), each hull grown by `padding` (negative shrinks; see
+/// [`PointCloud::hull_indices`] for how) and judged within `tolerance`.
+/// The SDK's defaults: no transformations, `"exclude"`, padding 0,
+/// tolerance 1e-9.
+///
+/// # Errors
+/// `mode` other than `"exclude"` or `"include"`; `transformations` of a
+/// length other than the meshes' or holding a matrix that is not an
+/// invertible affine transform; `padding` not finite; `tolerance` not
+/// finite and `>= 0`; a mesh whose vertices span no volume (named by its
+/// position in `meshes`); a non-finite position.
+///
+/// ```
+/// let scene = vitreous::synthetic::tabletop_cans(20_000, 1);
+/// let centre = scene.centroid()?;
+/// let mut at_centre = vitreous::IDENTITY;
+/// (0..3).for_each(|axis| at_centre[axis][3] = centre[axis]);
+/// let can = vitreous::create_cylinder_mesh(100.0, 100.0, 20, 1, true, 1e-6, vitreous::IDENTITY, false)?;
+/// let poses = [at_centre];
+/// let kept = vitreous::filter_point_cloud_using_mesh_convex_hull(&scene, &[can], Some(&poses), "exclude", 5.0, 1e-9)?;
+/// assert!(0 < kept.len() && kept.len() < scene.len());
+/// assert!(vitreous::filter_point_cloud_using_mesh_convex_hull(&scene, &[], None, "remove", 0.0, 1e-9).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn filter_point_cloud_using_mesh_convex_hull(
+    point_cloud: &PointCloud,
+    meshes: &[TriangleMesh],
+    transformations: Option<&[[[f64; 4]; 4]]>,
+    mode: &str,
+    padding: f64,
+    tolerance: f64,
+) -> Result<PointCloud> {
+    let inside = match mode {
+        "include" => true,
+        "exclude" => false,
+        other => {
+            return Err(Error::parameter(
+                "mode",
+                format!("must be \"exclude\" or \"include\", got {other:?}"),
+            ));
+        }
+    };
+    let poses = match transformations {
+        None => vec![AffineTransform::identity(); meshes.len()],
+        Some(rows) if rows.len() == meshes.len() => rows
+            .iter()
+            .map(|&rows| AffineTransform::from_rows(rows))
+            .collect::<Result<_>>()?,
+        Some(rows) => {
+            return Err(Error::parameter(
+                "transformations",
+                format!("has {} matrices for {} meshes", rows.len(), meshes.len()),
+            ));
+        }
+    };
+    let hulls = meshes
+        .iter()
+        .zip(&poses)
+        .enumerate()
+        .map(|(index, (mesh, pose))| {
+            mesh.convex_hull(pose)
+                .map_err(|error| Error::parameter("meshes", format!("mesh {index}: {error}")))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    point_cloud.filter_by_hulls(&hulls, inside, padding, tolerance)
 }

@@ -28,7 +28,10 @@ pub use geometry::{
 pub use global_registration::{
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_teaserplusplus,
 };
-pub use mesh::{IDENTITY, create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh};
+pub use mesh::{
+    IDENTITY, create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh,
+    filter_point_cloud_using_mesh_convex_hull, reconstruct_mesh_using_convex_hull,
+};
 pub use neighborhoods::{
     cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,
     estimate_principal_axis_within_radius, filter_point_cloud_using_radius_outlier_removal,
