@@ -66,6 +66,7 @@
 //! | registration | [`register_point_clouds_using_fast_global_registration`] | [`PointCloud::register_fast_global`] with [`FastGlobalRegistration`] |
 //! | registration | [`register_point_clouds_using_teaserplusplus`] | [`PointCloud::register_teaser`] with [`TeaserPlusPlus`], giving a [`TeaserRegistration`]; [`TeaserPlusPlus::solve`] on given correspondences |
 //! | meshes | [`create_cylinder_mesh`], [`create_plane_mesh`], [`create_sphere_mesh`], [`create_torus_mesh`] | [`TriangleMesh::cylinder`], [`TriangleMesh::cuboid`], [`TriangleMesh::sphere`], [`TriangleMesh::torus`], then [`TriangleMesh::transformed`] and [`TriangleMesh::compute_vertex_normals`] |
+//! | meshes | [`convert_mesh_to_point_cloud`] | [`TriangleMesh::sample_points`] with [`MeshSampling`] and [`MeshSamplingMethod`] |
 //! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
 //! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
@@ -173,6 +174,7 @@ pub use features::fpfh::Fpfh;
 pub use features::matching::{DescribedPoints, FeatureMatching};
 pub use hull::ConvexHull;
 pub use mesh::TriangleMesh;
+pub use mesh::sampling::{MeshSampling, MeshSamplingMethod};
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
 pub use noise::WhiteNoise;
@@ -192,8 +194,8 @@ pub use sdk::{
     IDENTITY, PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
     calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
     calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
-    cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, create_cylinder_mesh,
-    create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
+    cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, convert_mesh_to_point_cloud,
+    create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
     estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
     filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
     filter_point_cloud_using_mesh_convex_hull, filter_point_cloud_using_oriented_bounding_box,

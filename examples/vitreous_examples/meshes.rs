@@ -33,6 +33,15 @@ pub const ENTRIES: &[Entry] = &[
         run: |_| described(vitreous::create_torus_mesh(IDENTITY, 0.01, 0.005, 20, 10, true)?),
     },
     Entry {
+        name: "convert_mesh_to_point_cloud",
+        sample: CANS,
+        run: |_| {
+            let ball = vitreous::create_sphere_mesh(IDENTITY, 0.01, 20, true)?;
+            let even = vitreous::convert_mesh_to_point_cloud(&ball, 1000, "poisson_disk", 5, None, false)?;
+            Ok(cloud_only(even, "Sampled (Poisson disk)"))
+        },
+    },
+    Entry {
         name: "reconstruct_mesh_using_convex_hull",
         sample: CANS,
         run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),

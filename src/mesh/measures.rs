@@ -13,7 +13,7 @@ impl TriangleMesh {
 
     /// Twice each triangle's area along its normal: the cross product of
     /// two edges, in f64.
-    fn doubled_normals(&self) -> impl Iterator<Item = Vector3<f64>> + '_ {
+    pub(super) fn doubled_normals(&self) -> impl Iterator<Item = Vector3<f64>> + '_ {
         self.triangles.iter().map(|&triangle| {
             let [a, b, c] = self.corners(triangle);
             (b - a).cross(&(c - a))

@@ -6,6 +6,7 @@ mod hull;
 mod measures;
 mod merge;
 pub(crate) mod primitives;
+pub(crate) mod sampling;
 mod topology;
 
 use nalgebra::{Point3, Vector3};

@@ -6,6 +6,7 @@
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
+use crate::mesh::sampling::{MeshSampling, MeshSamplingMethod};
 use crate::transform::AffineTransform;
 
 /// The 4x4 identity, row-major: the SDK's default `transformation_matrix`
@@ -248,4 +249,42 @@ pub fn filter_point_cloud_using_mesh_convex_hull(
         })
         .collect::<Result<Vec<_>>>()?;
     point_cloud.filter_by_hulls(&hulls, inside, padding, tolerance)
+}
+
+/// The SDK's `convert_mesh_to_point_cloud`: [`TriangleMesh::sample_points`]
+/// with [`MeshSampling`]'s seed [`MeshSampling::SDK_SEED`]. The output has
+/// normals always (the triangle's where the mesh has no vertex normals),
+/// and colours when the mesh has vertex colours. The SDK's defaults: 1000
+/// points, `"uniform"`, factor 1 (which `"poisson_disk"` refuses, as the
+/// SDK's server does), no initial cloud, vertex normals interpolated.
+///
+/// # Errors
+/// `sampling_method` other than `"uniform"` or `"poisson_disk"`;
+/// `initial_sampling_factor` of 0 (as the SDK's client checks, whatever the
+/// method); as [`TriangleMesh::sample_points`].
+///
+/// ```
+/// let ball = vitreous::create_sphere_mesh(vitreous::IDENTITY, 0.01, 20, true)?;
+/// let points = vitreous::convert_mesh_to_point_cloud(&ball, 1000, "uniform", 1, None, false)?;
+/// assert_eq!(points.len(), 1000);
+/// assert!(vitreous::convert_mesh_to_point_cloud(&ball, 1000, "poisson_disk", 1, None, false).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn convert_mesh_to_point_cloud(
+    mesh: &TriangleMesh,
+    num_points: usize,
+    sampling_method: &str,
+    initial_sampling_factor: usize,
+    initial_point_cloud: Option<&PointCloud>,
+    use_triangle_normal: bool,
+) -> Result<PointCloud> {
+    if initial_sampling_factor == 0 {
+        return Err(Error::parameter("initial_sampling_factor", "must be > 0, got 0"));
+    }
+    let sampling = MeshSampling::new(num_points)
+        .sampling_method(MeshSamplingMethod::from_name(sampling_method)?)
+        .initial_sampling_factor(initial_sampling_factor)
+        .initial_point_cloud(initial_point_cloud.cloned())
+        .use_triangle_normal(use_triangle_normal);
+    mesh.sample_points(&sampling)
 }
