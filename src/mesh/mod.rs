@@ -54,8 +54,9 @@ impl TriangleMesh {
     /// A mesh of vertices and triangles, without normals or colours.
     ///
     /// # Errors
-    /// [`Error::InvalidMesh`] naming the first non-finite vertex, the first
-    /// triangle with an index past the vertices, or more than 2^32 vertices.
+    /// [`Error::InvalidMesh`] naming the first non-finite vertex or the first
+    /// triangle with an index past the vertices; [`Error::InvalidParameter`]
+    /// naming `vertices` for more than 2^32 - 1 of them.
     ///
     /// ```
     /// use nalgebra::Point3;
@@ -95,11 +96,13 @@ impl TriangleMesh {
         vertex_normals: Option<Vec<Vector3<f32>>>,
         vertex_colors: Option<Vec<[u8; 3]>>,
     ) -> Result<Self> {
-        if vertices.len() > 1 << 32 {
-            return Err(Error::mesh(
-                "vertex",
-                1 << 32,
-                "is one past the most a mesh can index (2^32)",
+        if u32::try_from(vertices.len()).is_err() {
+            return Err(Error::parameter(
+                "vertices",
+                format!(
+                    "holds {} vertices; a mesh indexes at most 2^32 - 1",
+                    vertices.len()
+                ),
             ));
         }
         if let Some(index) = vertices.iter().position(|v| !v.iter().all(|c| c.is_finite())) {
