@@ -67,6 +67,7 @@
 //! | registration | [`register_point_clouds_using_teaserplusplus`] | [`PointCloud::register_teaser`] with [`TeaserPlusPlus`], giving a [`TeaserRegistration`]; [`TeaserPlusPlus::solve`] on given correspondences |
 //! | meshes | [`create_cylinder_mesh`], [`create_plane_mesh`], [`create_sphere_mesh`], [`create_torus_mesh`] | [`TriangleMesh::cylinder`], [`TriangleMesh::cuboid`], [`TriangleMesh::sphere`], [`TriangleMesh::torus`], then [`TriangleMesh::transformed`] and [`TriangleMesh::compute_vertex_normals`] |
 //! | meshes | [`convert_mesh_to_point_cloud`] | [`TriangleMesh::sample_points`] with [`MeshSampling`] and [`MeshSamplingMethod`] |
+//! | meshes | [`filter_mesh_using_cylinder_base_removal`] | [`TriangleMesh::remove_base`] |
 //! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
 //! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
@@ -197,9 +198,9 @@ pub use sdk::{
     cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, convert_mesh_to_point_cloud,
     create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
     estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
-    filter_point_cloud_using_bounding_box, filter_point_cloud_using_mask,
-    filter_point_cloud_using_mesh_convex_hull, filter_point_cloud_using_oriented_bounding_box,
-    filter_point_cloud_using_pass_through_filter,
+    filter_mesh_using_cylinder_base_removal, filter_point_cloud_using_bounding_box,
+    filter_point_cloud_using_mask, filter_point_cloud_using_mesh_convex_hull,
+    filter_point_cloud_using_oriented_bounding_box, filter_point_cloud_using_pass_through_filter,
     filter_point_cloud_using_plane_defined_by_point_normal_proximity,
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,

@@ -42,6 +42,27 @@ pub const ENTRIES: &[Entry] = &[
         },
     },
     Entry {
+        name: "filter_mesh_using_cylinder_base_removal",
+        sample: CANS,
+        run: |_| {
+            let can = vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, IDENTITY, false)?;
+            let open = vitreous::filter_mesh_using_cylinder_base_removal(&can, 0.001, true)?;
+            let normals = open.vertex_normals().map(<[_]>::to_vec);
+            let message = format!(
+                "{} of {} vertices, {} of {} triangles left, watertight {}",
+                open.len(),
+                can.len(),
+                open.triangle_count(),
+                can.triangle_count(),
+                open.is_watertight()
+            );
+            Ok(cloud_with_message(
+                message,
+                PointCloud::from_parts(open.vertices().to_vec(), normals, None)?,
+            ))
+        },
+    },
+    Entry {
         name: "reconstruct_mesh_using_convex_hull",
         sample: CANS,
         run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),

@@ -2,6 +2,7 @@
 //! per-vertex normals and colours, checked on construction as
 //! [`PointCloud`](crate::PointCloud) is.
 
+mod base;
 mod hull;
 mod measures;
 mod merge;

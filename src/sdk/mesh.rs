@@ -288,3 +288,30 @@ pub fn convert_mesh_to_point_cloud(
         .use_triangle_normal(use_triangle_normal);
     mesh.sample_points(&sampling)
 }
+
+/// The SDK's `filter_mesh_using_cylinder_base_removal`:
+/// [`TriangleMesh::remove_base`] (the base sought at the lowest z of the
+/// mesh's own frame, which the SDK leaves unstated), then vertex normals
+/// recomputed when `compute_vertex_normals`. The SDK's defaults: threshold
+/// 0.01, normals computed.
+///
+/// # Errors
+/// As [`TriangleMesh::remove_base`].
+///
+/// ```
+/// let can = vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, vitreous::IDENTITY, false)?;
+/// let open = vitreous::filter_mesh_using_cylinder_base_removal(&can, 0.001, true)?;
+/// assert!(!open.is_watertight() && open.vertex_normals().is_some());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn filter_mesh_using_cylinder_base_removal(
+    mesh: &TriangleMesh,
+    distance_threshold: f64,
+    compute_vertex_normals: bool,
+) -> Result<TriangleMesh> {
+    let mut open = mesh.remove_base(distance_threshold)?;
+    if compute_vertex_normals {
+        open.compute_vertex_normals();
+    }
+    Ok(open)
+}

@@ -30,7 +30,8 @@ pub use global_registration::{
 };
 pub use mesh::{
     IDENTITY, convert_mesh_to_point_cloud, create_cylinder_mesh, create_plane_mesh, create_sphere_mesh,
-    create_torus_mesh, filter_point_cloud_using_mesh_convex_hull, reconstruct_mesh_using_convex_hull,
+    create_torus_mesh, filter_mesh_using_cylinder_base_removal, filter_point_cloud_using_mesh_convex_hull,
+    reconstruct_mesh_using_convex_hull,
 };
 pub use neighborhoods::{
     cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,
