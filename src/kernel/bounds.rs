@@ -53,7 +53,7 @@ impl Kernel for ChunkBounds<'_> {
         let mut low = [f32::INFINITY; BLOCK_LEN];
         let mut high = [f32::NEG_INFINITY; BLOCK_LEN];
         // `f32::min` and `max` (not a comparison and select, which compiled
-        // to masked stores four times slower), and the largest magnitude's
+        // to masked stores to memory, far slower), and the largest magnitude's
         // bits per lane: a coordinate is not finite exactly when its
         // magnitude's bits reach the exponent mask.
         let mut magnitude = [0u32; BLOCK_LEN];

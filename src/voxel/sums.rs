@@ -48,8 +48,7 @@ impl<N: CarriedNormal> Member<N> {
 /// What a [`Member`] carries of its point's normal: nothing for a cloud
 /// without normals, the normal itself otherwise. A shard reads its members
 /// in order; gathering each normal back from the cloud instead missed the
-/// cache on nearly every point and took half the time of a cloud with
-/// normals.
+/// cache on nearly every point.
 pub(super) trait CarriedNormal: Copy + Zeroable + Send + Sync {
     /// The normal of the point at `index` of a cloud with `normals` (those
     /// of a cloud that has them, for [`Vector3`]).
