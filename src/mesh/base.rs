@@ -47,17 +47,6 @@ impl TriangleMesh {
             })
             .map(|triangle| triangle.map(|corner| new_index[corner as usize]))
             .collect();
-        Ok(TriangleMesh {
-            vertices: kept.iter().map(|&v| self.vertices[v]).collect(),
-            triangles,
-            vertex_normals: self
-                .vertex_normals
-                .as_ref()
-                .map(|normals| kept.iter().map(|&v| normals[v]).collect()),
-            vertex_colors: self
-                .vertex_colors
-                .as_ref()
-                .map(|colors| kept.iter().map(|&v| colors[v]).collect()),
-        })
+        Ok(self.with_vertices(&kept, triangles))
     }
 }

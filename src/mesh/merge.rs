@@ -46,18 +46,7 @@ impl TriangleMesh {
             .map(|triangle| triangle.map(remap))
             .filter(|&[a, b, c]| a != b && b != c && c != a)
             .collect();
-        Ok(TriangleMesh {
-            vertices: kept.iter().map(|&v| self.vertices[v]).collect(),
-            triangles,
-            vertex_normals: self
-                .vertex_normals
-                .as_ref()
-                .map(|normals| kept.iter().map(|&v| normals[v]).collect()),
-            vertex_colors: self
-                .vertex_colors
-                .as_ref()
-                .map(|colors| kept.iter().map(|&v| colors[v]).collect()),
-        })
+        Ok(self.with_vertices(&kept, triangles))
     }
 
     /// For each vertex, the kept vertex it merges into (itself if kept):

@@ -256,6 +256,25 @@ impl TriangleMesh {
     }
 }
 
+impl TriangleMesh {
+    /// The vertices at `kept` (with their attributes), in that order, and
+    /// `triangles`, which index into `kept`.
+    fn with_vertices(&self, kept: &[usize], triangles: Vec<[u32; 3]>) -> TriangleMesh {
+        TriangleMesh {
+            vertices: kept.iter().map(|&v| self.vertices[v]).collect(),
+            triangles,
+            vertex_normals: self
+                .vertex_normals
+                .as_ref()
+                .map(|normals| kept.iter().map(|&v| normals[v]).collect()),
+            vertex_colors: self
+                .vertex_colors
+                .as_ref()
+                .map(|colors| kept.iter().map(|&v| colors[v]).collect()),
+        }
+    }
+}
+
 /// `got` (if given) must equal `expected`, the vertex count.
 fn check_length(attribute: &'static str, expected: usize, got: Option<usize>) -> Result<()> {
     match got {
