@@ -14,7 +14,7 @@ seconds=${1:-60}
 command -v cargo-fuzz >/dev/null || cargo install --locked cargo-fuzz
 export RUSTC_BOOTSTRAP=1
 seeds=../../shared/data/ply-corpus
-for target in ply_header ply_binary ply_ascii; do
+for target in ply_header ply_binary ply_ascii ply_mesh; do
     mkdir -p "corpus/$target" "artifacts/$target"
     if [ -d "$seeds" ]; then
         find "$seeds" -type f ! -name '*.json' -size -200k -exec cp -n {} "corpus/$target/" \;

@@ -71,6 +71,7 @@
 //! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
 //! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
+//! | files | (meshes) | [`io::load_mesh`], [`io::save_mesh`], [`io::read_mesh`], [`io::write_mesh`], [`io::parse_mesh`] |
 //! | files | `io.save_point_cloud`: [`io::save_point_cloud`], [`io::save_point_cloud_with_options`] | [`io::write_point_cloud`] (any `Write`), with [`io::PlyFormat`] |
 //!
 //! Building blocks: [`PointCloud`] (positions, optional normals and colours,

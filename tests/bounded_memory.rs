@@ -155,3 +155,45 @@ fn a_real_scan_loads_within_a_small_multiple_of_its_size() {
         bytes.len()
     );
 }
+
+#[test]
+fn hostile_mesh_files_fail_within_budget_and_real_meshes_load_in_a_small_multiple() {
+    let _alone = exclusive();
+    let measure_mesh = |bytes: &[u8]| {
+        counting_allocator::peak_during(|| vitreous::io::parse_mesh(bytes).err().map(|e| e.to_string()))
+    };
+    for format in ["ascii", "binary_little_endian", "binary_big_endian"] {
+        for faces in ["element face 4000000000", "element face 3"] {
+            let mut file = format!(
+                "ply\nformat {format} 1.0\nelement vertex 3\n{XYZ}{faces}\nproperty list uint int vertex_indices\nend_header\n"
+            )
+            .into_bytes();
+            // Three vertices, then one face claiming 2^32 - 1 corners.
+            file.extend_from_slice(if format == "ascii" {
+                b"0 0 0\n1 0 0\n0 1 0\n4294967295 0 1 2\n"
+            } else {
+                &[0; 36]
+            });
+            file.extend_from_slice(&[0xff; 16]);
+            let (error, peak) = measure_mesh(&file);
+            assert!(error.is_some(), "{format} {faces}");
+            assert!(peak <= budget(file.len()), "{format} {faces}: {peak} bytes");
+        }
+    }
+    let mut ring = vitreous::TriangleMesh::torus(3.0, 1.0, 300, 200).unwrap();
+    ring.compute_vertex_normals();
+    for format in [
+        vitreous::io::PlyFormat::Ascii,
+        vitreous::io::PlyFormat::BinaryLittleEndian,
+    ] {
+        let mut bytes = Vec::new();
+        vitreous::io::write_mesh(&ring, &mut bytes, format).unwrap();
+        let (error, peak) = measure_mesh(&bytes);
+        assert!(error.is_none(), "{error:?}");
+        assert!(
+            peak <= 3 * bytes.len(),
+            "{peak} bytes for a {}-byte {format:?} file",
+            bytes.len()
+        );
+    }
+}

@@ -270,9 +270,16 @@ fn parse_row(line: &[u8], element: &Element, row: usize, mut values: Option<&mut
 }
 
 /// The values of one line, separated by spaces, tabs or form feeds.
-struct Tokens<'a> {
+pub(crate) struct Tokens<'a> {
     line: &'a [u8],
     position: usize,
+}
+
+impl<'a> Tokens<'a> {
+    /// The values of `line`.
+    pub(crate) fn new(line: &'a [u8]) -> Self {
+        Tokens { line, position: 0 }
+    }
 }
 
 impl<'a> Iterator for Tokens<'a> {
@@ -296,18 +303,18 @@ impl<'a> Iterator for Tokens<'a> {
 }
 
 /// Non-blank lines of the payload, split on LF, CR or CRLF.
-struct Lines<'a> {
+pub(crate) struct Lines<'a> {
     bytes: &'a [u8],
     offset: usize,
 }
 
 impl<'a> Lines<'a> {
-    fn new(bytes: &'a [u8], offset: usize) -> Self {
+    pub(crate) fn new(bytes: &'a [u8], offset: usize) -> Self {
         Lines { bytes, offset }
     }
 
     /// The next line holding anything but white space.
-    fn next_row(&mut self) -> Option<&'a [u8]> {
+    pub(crate) fn next_row(&mut self) -> Option<&'a [u8]> {
         loop {
             let rest = self.bytes.get(self.offset..).filter(|rest| !rest.is_empty())?;
             let end = memchr::memchr2(b'\n', b'\r', rest).unwrap_or(rest.len());

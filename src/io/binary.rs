@@ -49,7 +49,12 @@ pub(crate) fn skip_elements(
 }
 
 /// The offset just past `element`'s rows starting at `offset`.
-fn skip_element(bytes: &[u8], offset: usize, element: &Element, big_endian: bool) -> PlyResult<usize> {
+pub(crate) fn skip_element(
+    bytes: &[u8],
+    offset: usize,
+    element: &Element,
+    big_endian: bool,
+) -> PlyResult<usize> {
     check_room(bytes, offset, element)?;
     if let Some(size) = element.fixed_row_size() {
         return Ok(offset + size * element.count as usize);

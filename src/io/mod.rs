@@ -1,4 +1,7 @@
-//! PLY reading and writing.
+//! PLY reading and writing, of point clouds and of triangle meshes
+//! ([`load_mesh`], [`save_mesh`]: the vertex element as for clouds, the
+//! `face` element's `vertex_indices` lists of any integer type,
+//! fan-triangulated).
 //!
 //! The reader takes ascii, binary little-endian and binary big-endian files;
 //! every scalar type under both spellings; `x y z` of any numeric type
@@ -31,7 +34,9 @@ mod binary;
 mod cleanup;
 mod duplicates;
 mod error;
+mod faces;
 mod header;
+mod mesh_files;
 mod scalar;
 mod stream;
 mod vertex;
@@ -42,6 +47,7 @@ use std::io::{BufWriter, Read, Write};
 use std::path::Path;
 
 pub use error::{PlyError, PlyErrorKind};
+pub use mesh_files::{load_mesh, parse_mesh, read_mesh, save_mesh, save_mesh_with_options, write_mesh};
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};

@@ -5,6 +5,7 @@
 use std::io::Write;
 
 use super::PlyFormat;
+use super::faces;
 use crate::cloud::PointCloud;
 use crate::kernel::parallel::{self, CHUNK_LEN};
 
@@ -13,6 +14,17 @@ const UNITS_PER_BATCH: usize = 8;
 
 /// Writes `cloud` as PLY to `out`.
 pub(crate) fn write_ply(cloud: &PointCloud, format: PlyFormat, out: &mut impl Write) -> std::io::Result<()> {
+    write_ply_with_faces(cloud, None, format, out)
+}
+
+/// Writes `cloud` as PLY to `out`, its points as the vertices of the
+/// `triangles` if given (a `face` element after the vertices).
+pub(crate) fn write_ply_with_faces(
+    cloud: &PointCloud,
+    triangles: Option<&[[u32; 3]]>,
+    format: PlyFormat,
+    out: &mut impl Write,
+) -> std::io::Result<()> {
     let format_name = match format {
         PlyFormat::Ascii => "ascii",
         PlyFormat::BinaryLittleEndian => "binary_little_endian",
@@ -27,6 +39,9 @@ pub(crate) fn write_ply(cloud: &PointCloud, format: PlyFormat, out: &mut impl Wr
     if cloud.colors().is_some() {
         header += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
     }
+    if let Some(triangles) = triangles {
+        header += &faces::face_header(triangles.len());
+    }
     header += "end_header\n";
     out.write_all(header.as_bytes())?;
     let units: Vec<usize> = (0..cloud.len().div_ceil(CHUNK_LEN)).collect();
@@ -38,6 +53,14 @@ pub(crate) fn write_ply(cloud: &PointCloud, format: PlyFormat, out: &mut impl Wr
         for bytes in encoded {
             out.write_all(&bytes)?;
         }
+    }
+    for batch in triangles.unwrap_or_default().chunks(CHUNK_LEN * UNITS_PER_BATCH) {
+        let big_endian = format == PlyFormat::BinaryBigEndian;
+        out.write_all(&faces::encode_faces(
+            batch,
+            format == PlyFormat::Ascii,
+            big_endian,
+        ))?;
     }
     out.flush()
 }

@@ -1,0 +1,219 @@
+//! Meshes in PLY files: bit-exact round trips in the three formats,
+//! polygons fanned into triangles, faults named by face row, and the faces
+//! read back by an independent reader (Python's plyfile, when present).
+
+use std::process::Command;
+
+use nalgebra::Point3;
+use proptest::prelude::*;
+use vitreous::io::{self, PlyErrorKind, PlyFormat};
+use vitreous::{Error, TriangleMesh};
+
+mod common;
+
+const FORMATS: [PlyFormat; 3] = [
+    PlyFormat::Ascii,
+    PlyFormat::BinaryLittleEndian,
+    PlyFormat::BinaryBigEndian,
+];
+
+/// A torus with vertex normals and colours.
+fn coloured_torus() -> TriangleMesh {
+    let mut ring = TriangleMesh::torus(3.0, 1.0, 30, 12).unwrap();
+    ring.compute_vertex_normals();
+    let colors = (0..ring.len())
+        .map(|i| [(i * 7) as u8, (i * 13) as u8, (i * 29) as u8])
+        .collect();
+    TriangleMesh::from_parts(
+        ring.vertices().to_vec(),
+        ring.triangles().to_vec(),
+        ring.vertex_normals().map(<[_]>::to_vec),
+        Some(colors),
+    )
+    .unwrap()
+}
+
+/// The kind of the PLY fault of `result`, with its message.
+fn ply_fault(result: vitreous::Result<TriangleMesh>) -> (PlyErrorKind, String) {
+    match result {
+        Err(Error::Ply(error)) => (error.kind, error.to_string()),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// An ascii file of `vertices` unit-square corners and the face lines
+/// `faces`, its face element declared by `face_properties`.
+fn ascii_mesh(face_properties: &str, faces: &[&str]) -> Vec<u8> {
+    let mut text = String::from(
+        "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n",
+    );
+    text += &format!("element face {}\n{face_properties}end_header\n", faces.len());
+    text += "0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 1.5 0\n";
+    for face in faces {
+        text += face;
+        text += "\n";
+    }
+    text.into_bytes()
+}
+
+#[test]
+fn meshes_round_trip_bit_for_bit_in_every_format() {
+    let ring = coloured_torus();
+    for format in FORMATS {
+        let mut bytes = Vec::new();
+        io::write_mesh(&ring, &mut bytes, format).unwrap();
+        assert_eq!(io::parse_mesh(&bytes).unwrap(), ring, "{format:?}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("ring.PLY");
+    io::save_mesh(&ring, &path).unwrap();
+    assert_eq!(io::load_mesh(&path).unwrap(), ring);
+    assert!(matches!(
+        io::save_mesh(&ring, dir.path().join("ring.obj")),
+        Err(Error::InvalidParameter { name: "path", .. })
+    ));
+}
+
+#[test]
+fn polygons_are_fanned_and_other_properties_skipped() {
+    let bytes = ascii_mesh(
+        "property uchar flags\nproperty list uchar int vertex_indices\nproperty list uchar float texcoord\n",
+        &["7 4 0 1 2 3 2 0.5 0.5", "1 3 3 2 4 0"],
+    );
+    let mesh = io::parse_mesh(&bytes).unwrap();
+    assert_eq!(mesh.triangles(), &[[0, 1, 2], [0, 2, 3], [3, 2, 4]]);
+    let named = ascii_mesh("property list uint short vertex_index\n", &["3 0 1 2"]);
+    assert_eq!(io::parse_mesh(&named).unwrap().triangle_count(), 1);
+    let cloud_only = b"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n";
+    let points = io::parse_mesh(cloud_only).unwrap();
+    assert_eq!((points.len(), points.triangle_count()), (1, 0));
+}
+
+#[test]
+fn bad_faces_are_named_by_row() {
+    let list = "property list uchar int vertex_indices\n";
+    let (kind, message) = ply_fault(io::parse_mesh(&ascii_mesh(list, &["3 0 1 2", "3 0 1 9"])));
+    assert_eq!(kind, PlyErrorKind::BadValue);
+    assert!(
+        message.contains("'face' row 1") && message.contains("vertex index 9"),
+        "{message}"
+    );
+    let (_, message) = ply_fault(io::parse_mesh(&ascii_mesh(list, &["3 0 -1 2"])));
+    assert!(message.contains("vertex index -1"), "{message}");
+    let (_, message) = ply_fault(io::parse_mesh(&ascii_mesh(list, &["2 0 1"])));
+    assert!(message.contains("2 corners"), "{message}");
+    let (_, message) = ply_fault(io::parse_mesh(&ascii_mesh(list, &["3 0 x 2"])));
+    assert!(message.contains("'x' is not a valid int"), "{message}");
+    let (kind, _) = ply_fault(io::parse_mesh(&ascii_mesh(
+        "property list uchar float vertex_indices\n",
+        &["3 0 1 2"],
+    )));
+    assert_eq!(kind, PlyErrorKind::BadValue);
+    let (kind, _) = ply_fault(io::parse_mesh(&ascii_mesh(
+        "property list uchar int corners\n",
+        &["3 0 1 2"],
+    )));
+    assert_eq!(kind, PlyErrorKind::MissingProperty);
+    let whole = ascii_mesh(list, &["3 0 1 2"]);
+    let (kind, _) = ply_fault(io::parse_mesh(&whole[..whole.len() - 4]));
+    assert_eq!(kind, PlyErrorKind::Truncated);
+}
+
+#[test]
+fn truncated_and_oversized_binary_faces_are_refused() {
+    let mut bytes = Vec::new();
+    io::write_mesh(
+        &TriangleMesh::cuboid(1.0, 1.0, 1.0).unwrap(),
+        &mut bytes,
+        PlyFormat::BinaryLittleEndian,
+    )
+    .unwrap();
+    for cut in [bytes.len() - 1, bytes.len() - 13, bytes.len() - 100] {
+        let (kind, _) = ply_fault(io::parse_mesh(&bytes[..cut]));
+        assert!(
+            matches!(kind, PlyErrorKind::Truncated | PlyErrorKind::CountExceedsBytes),
+            "{kind:?}"
+        );
+    }
+    // A face count far beyond the bytes is refused before anything is reserved.
+    let text = String::from_utf8_lossy(&bytes).replacen("element face 12", "element face 4000000000", 1);
+    let header_end = text.find("end_header\n").unwrap() + "end_header\n".len();
+    let mut huge = text.as_bytes()[..header_end].to_vec();
+    huge.extend_from_slice(&bytes[bytes.len() - (bytes.len() - header_end + 2)..]);
+    let (kind, _) = ply_fault(io::parse_mesh(&huge));
+    assert!(
+        matches!(kind, PlyErrorKind::CountExceedsBytes | PlyErrorKind::Truncated),
+        "{kind:?}"
+    );
+}
+
+#[test]
+fn plyfile_reads_the_faces_vitreous_writes() {
+    if !common::python_has("plyfile, numpy") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let ring = coloured_torus();
+    for (i, format) in FORMATS.into_iter().enumerate() {
+        let path = dir.path().join(format!("mesh{i}.ply"));
+        io::save_mesh_with_options(&ring, &path, format).unwrap();
+        let script = "import sys, json, plyfile\n\
+            d = plyfile.PlyData.read(sys.argv[1])\n\
+            f = d['face'].data['vertex_indices']\n\
+            v = d['vertex'].data\n\
+            print(json.dumps({'faces': [[int(c) for c in face] for face in f], 'x': [float(x) for x in v['x']]}))\n";
+        let output = Command::new("python3")
+            .arg("-c")
+            .arg(script)
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let dumped: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        let faces: Vec<[u32; 3]> = dumped["faces"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|face| {
+                let corners: Vec<u32> = face
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|c| c.as_u64().unwrap() as u32)
+                    .collect();
+                [corners[0], corners[1], corners[2]]
+            })
+            .collect();
+        assert_eq!(faces, ring.triangles(), "{format:?}");
+        let xs: Vec<f32> = dumped["x"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap() as f32)
+            .collect();
+        let expected: Vec<f32> = ring.vertices().iter().map(|v| v.x).collect();
+        assert_eq!(xs, expected, "{format:?}");
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn random_meshes_round_trip(
+        vertices in prop::collection::vec(prop::array::uniform3(-1e6f32..1e6), 3..50),
+        corners in prop::collection::vec(prop::array::uniform3(0usize..1000), 0..80),
+        format in 0usize..3,
+    ) {
+        let len = vertices.len();
+        let triangles = corners.iter().map(|c| c.map(|i| (i % len) as u32)).collect();
+        let mesh = TriangleMesh::new(vertices.into_iter().map(Point3::from).collect(), triangles).unwrap();
+        let mut bytes = Vec::new();
+        io::write_mesh(&mesh, &mut bytes, FORMATS[format]).unwrap();
+        prop_assert_eq!(io::parse_mesh(&bytes).unwrap(), mesh);
+    }
+}
