@@ -69,7 +69,7 @@ fn meshes_round_trip_bit_for_bit_in_every_format() {
     io::save_mesh(&ring, &path).unwrap();
     assert_eq!(io::load_mesh(&path).unwrap(), ring);
     assert!(matches!(
-        io::save_mesh(&ring, dir.path().join("ring.obj")),
+        io::save_mesh(&ring, dir.path().join("ring.step")),
         Err(Error::InvalidParameter { name: "path", .. })
     ));
 }
@@ -216,4 +216,86 @@ proptest! {
         io::write_mesh(&mesh, &mut bytes, FORMATS[format]).unwrap();
         prop_assert_eq!(io::parse_mesh(&bytes).unwrap(), mesh);
     }
+}
+
+/// The corner positions of every triangle, in order: the geometry, whatever
+/// the vertex numbering.
+fn corner_positions(mesh: &TriangleMesh) -> Vec<[f32; 3]> {
+    mesh.triangles()
+        .iter()
+        .flatten()
+        .map(|&corner| mesh.vertices()[corner as usize].coords.into())
+        .collect()
+}
+
+#[test]
+fn obj_and_stl_files_keep_the_geometry() {
+    let dir = tempfile::tempdir().unwrap();
+    let ring = coloured_torus();
+    let obj = dir.path().join("ring.obj");
+    io::save_mesh(&ring, &obj).unwrap();
+    let from_obj = io::load_mesh(&obj).unwrap();
+    assert_eq!(corner_positions(&from_obj), corner_positions(&ring));
+    assert_eq!(from_obj.vertex_normals().map(<[_]>::len), Some(from_obj.len()));
+    for (triangle, original) in from_obj.triangles().iter().zip(ring.triangles()) {
+        for (&corner, &expected) in triangle.iter().zip(original) {
+            assert_eq!(
+                from_obj.vertex_normals().unwrap()[corner as usize],
+                ring.vertex_normals().unwrap()[expected as usize]
+            );
+        }
+    }
+    let stl = dir.path().join("ring.STL");
+    io::save_mesh(&ring, &stl).unwrap();
+    let from_stl = io::load_mesh(&stl).unwrap();
+    assert_eq!(corner_positions(&from_stl), corner_positions(&ring));
+    assert_eq!(
+        from_stl.len(),
+        ring.len(),
+        "equal corners merged back into shared vertices"
+    );
+    assert!(from_stl.is_watertight());
+}
+
+#[test]
+fn obj_polygons_and_objects_join_and_bad_files_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("parts.obj");
+    std::fs::write(
+        &path,
+        "o square\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1 4/1\no tri\nv 5 5 5\nv 6 5 5\nv 5 6 5\nf 5 6 7\n",
+    )
+    .unwrap();
+    let parts = io::load_mesh(&path).unwrap();
+    assert_eq!(parts.triangle_count(), 3);
+    assert_eq!(parts.len(), 7);
+    assert!(parts.vertex_normals().is_none());
+    std::fs::write(&path, "v 0 0 0\nf 1 2 3\n").unwrap();
+    assert!(matches!(
+        io::load_mesh(&path),
+        Err(Error::InvalidParameter { name: "path", .. })
+    ));
+    let stl = dir.path().join("cut.stl");
+    io::save_mesh(
+        &TriangleMesh::cuboid(1.0, 1.0, 1.0).unwrap(),
+        dir.path().join("whole.stl"),
+    )
+    .unwrap();
+    let mut bytes = std::fs::read(dir.path().join("whole.stl")).unwrap();
+    std::fs::write(&stl, &bytes[..bytes.len() - 20]).unwrap();
+    assert!(matches!(
+        io::load_mesh(&stl),
+        Err(Error::InvalidParameter { name: "path", .. })
+    ));
+    bytes[80..84].copy_from_slice(&u32::MAX.to_le_bytes());
+    std::fs::write(&stl, &bytes).unwrap();
+    assert!(io::load_mesh(&stl).is_err());
+    let ascii = dir.path().join("ascii.stl");
+    std::fs::write(
+        &ascii,
+        "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n",
+    )
+    .unwrap();
+    let triangle = io::load_mesh(&ascii).unwrap();
+    assert_eq!((triangle.len(), triangle.triangles()), (3, &[[0, 1, 2]][..]));
 }

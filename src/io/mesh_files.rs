@@ -1,7 +1,8 @@
-//! Meshes in PLY files: the vertex element read as for clouds (positions,
-//! normals, colours; nothing dropped, so face indices stay valid), the
-//! `face` element's index lists fan-triangulated; written with a `face`
-//! element of `uchar` counts and `uint` indices after the vertices.
+//! Mesh files, by extension: PLY (the vertex element read as for clouds,
+//! positions, normals, colours, nothing dropped so face indices stay
+//! valid; the `face` element's index lists fan-triangulated; written with
+//! a `face` element of `uchar` counts and `uint` indices after the
+//! vertices), OBJ (`obj.rs`) and STL (`stl.rs`).
 
 use std::fs::File;
 use std::io::{BufWriter, Read, Write};
@@ -9,15 +10,20 @@ use std::path::Path;
 
 use super::error::{PlyError, PlyResult};
 use super::faces::FaceLayout;
-use super::{PlyFormat, header, no_vertex_element, read_payload, writer};
+use super::{PlyFormat, header, no_vertex_element, obj, read_payload, stl, writer};
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
 
-/// Loads a mesh from a file, by its extension: `.ply` (any case).
+/// Loads a mesh from a file, by its extension (any case): `.ply`, `.obj`
+/// (by `tobj`: faces triangulated, all objects in one mesh, vertex normals
+/// when the faces index them as they index positions) or `.stl` (ascii or
+/// binary, by `stl_io`: equal corners merged into shared vertices). Only
+/// PLY round trips keep the vertex order bit for bit.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `path` for another extension;
+/// [`Error::InvalidParameter`] naming `path` for another extension, or an
+/// OBJ or STL file its reader refuses;
 /// [`Error::Io`] when the file cannot be read; [`Error::Ply`] when it is
 /// not a PLY mesh (as [`load_point_cloud`](super::load_point_cloud), and a
 /// face of fewer than 3 corners or a corner that is not one of the
@@ -34,12 +40,17 @@ use crate::mesh::TriangleMesh;
 /// ```
 pub fn load_mesh(path: impl AsRef<Path>) -> Result<TriangleMesh> {
     let path = path.as_ref();
-    check_extension(path)?;
+    let format = MeshFile::of(path)?;
     let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    parse_named(&bytes, &path.display().to_string())
+    let source = path.display().to_string();
+    match format {
+        MeshFile::Ply => parse_named(&bytes, &source),
+        MeshFile::Obj => obj::parse_obj(&bytes, &source),
+        MeshFile::Stl => stl::parse_stl(&bytes, &source),
+    }
 }
 
 /// Reads a PLY mesh stream to its end from any reader.
@@ -81,11 +92,13 @@ pub fn parse_mesh(bytes: &[u8]) -> Result<TriangleMesh> {
     parse_named(bytes, "<bytes>")
 }
 
-/// Saves `mesh` as binary little-endian PLY with its vertex normals and
-/// colours, if any.
+/// Saves `mesh` by the path's extension: binary little-endian PLY with its
+/// vertex normals and colours, OBJ with its vertex normals, or binary STL
+/// with each triangle's normal.
 ///
 /// # Errors
-/// As [`save_mesh_with_options`].
+/// [`Error::InvalidParameter`] naming `path` for another extension;
+/// [`Error::Io`] when the file cannot be written.
 ///
 /// ```
 /// let path = std::env::temp_dir().join("vitreous_doc_save_mesh.ply");
@@ -93,13 +106,24 @@ pub fn parse_mesh(bytes: &[u8]) -> Result<TriangleMesh> {
 /// # Ok::<(), vitreous::Error>(())
 /// ```
 pub fn save_mesh(mesh: &TriangleMesh, path: impl AsRef<Path>) -> Result<()> {
-    save_mesh_with_options(mesh, path, PlyFormat::default())
+    let path = path.as_ref();
+    let format = MeshFile::of(path)?;
+    let io_error = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut out = BufWriter::new(File::create(path).map_err(io_error)?);
+    match format {
+        MeshFile::Ply => write_to(mesh, PlyFormat::default(), &mut out),
+        MeshFile::Obj => obj::write_obj(mesh, &mut out),
+        MeshFile::Stl => stl::write_stl(mesh, &mut out),
+    }
+    .map_err(io_error)
 }
 
-/// Saves `mesh` as PLY in `format`.
+/// Saves `mesh` as PLY in `format`, whatever the path's extension.
 ///
 /// # Errors
-/// [`Error::InvalidParameter`] naming `path` unless it ends in `.ply`;
 /// [`Error::Io`] when the file cannot be written.
 ///
 /// ```
@@ -111,7 +135,6 @@ pub fn save_mesh(mesh: &TriangleMesh, path: impl AsRef<Path>) -> Result<()> {
 /// ```
 pub fn save_mesh_with_options(mesh: &TriangleMesh, path: impl AsRef<Path>, format: PlyFormat) -> Result<()> {
     let path = path.as_ref();
-    check_extension(path)?;
     let io_error = |source| Error::Io {
         path: path.to_path_buf(),
         source,
@@ -150,19 +173,29 @@ fn write_to(mesh: &TriangleMesh, format: PlyFormat, out: &mut impl Write) -> std
     writer::write_ply_with_faces(&vertices, Some(mesh.triangles()), format, out)
 }
 
-/// `path` must end in `.ply`: the only mesh format read and written.
-fn check_extension(path: &Path) -> Result<()> {
-    let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
-    if extension.eq_ignore_ascii_case("ply") {
-        Ok(())
-    } else {
-        Err(Error::parameter(
-            "path",
-            format!(
-                "{}: meshes are read and written as .ply files, not .{extension}",
-                path.display()
-            ),
-        ))
+/// The mesh file formats, known by extension.
+enum MeshFile {
+    Ply,
+    Obj,
+    Stl,
+}
+
+impl MeshFile {
+    /// The format of `path`'s extension (any case).
+    fn of(path: &Path) -> Result<Self> {
+        let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        match extension.to_ascii_lowercase().as_str() {
+            "ply" => Ok(MeshFile::Ply),
+            "obj" => Ok(MeshFile::Obj),
+            "stl" => Ok(MeshFile::Stl),
+            _ => Err(Error::parameter(
+                "path",
+                format!(
+                    "{}: meshes are .ply, .obj or .stl files, not .{extension}",
+                    path.display()
+                ),
+            )),
+        }
     }
 }
 
