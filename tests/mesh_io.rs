@@ -1,8 +1,7 @@
-//! Meshes in PLY files: bit-exact round trips in the three formats,
-//! polygons fanned into triangles, faults named by face row, and the faces
-//! read back by an independent reader (Python's plyfile, when present).
-
-use std::process::Command;
+//! Mesh files: PLY round trips bit-exact in the three formats, polygons
+//! fanned into triangles, faults named by face row, the faces read back by
+//! an independent reader (Python's plyfile, when present), and OBJ and STL
+//! files keeping the geometry.
 
 use nalgebra::Point3;
 use proptest::prelude::*;
@@ -157,23 +156,8 @@ fn plyfile_reads_the_faces_vitreous_writes() {
     for (i, format) in FORMATS.into_iter().enumerate() {
         let path = dir.path().join(format!("mesh{i}.ply"));
         io::save_mesh_with_options(&ring, &path, format).unwrap();
-        let script = "import sys, json, plyfile\n\
-            d = plyfile.PlyData.read(sys.argv[1])\n\
-            f = d['face'].data['vertex_indices']\n\
-            v = d['vertex'].data\n\
-            print(json.dumps({'faces': [[int(c) for c in face] for face in f], 'x': [float(x) for x in v['x']]}))\n";
-        let output = Command::new("python3")
-            .arg("-c")
-            .arg(script)
-            .arg(&path)
-            .output()
-            .unwrap();
-        assert!(
-            output.status.success(),
-            "{}",
-            String::from_utf8_lossy(&output.stderr)
-        );
-        let dumped: serde_json::Value = serde_json::from_slice(&output.stdout).unwrap();
+        let output = common::run_python_script("plyfile_faces.py", &[path.as_os_str()]);
+        let dumped: serde_json::Value = serde_json::from_str(&output).unwrap();
         let faces: Vec<[u32; 3]> = dumped["faces"]
             .as_array()
             .unwrap()
