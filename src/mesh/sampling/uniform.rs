@@ -24,21 +24,25 @@ impl TriangleMesh {
     /// [`Error::InvalidParameter`] naming `mesh` when no triangle has any
     /// area.
     pub(super) fn sample_uniformly(&self, count: usize, sampling: &MeshSampling) -> Result<PointCloud> {
+        // The running sums of the areas and the unit face normals, in one
+        // pass over the triangles.
         let mut total = 0.0;
-        let running: Vec<f64> = self
+        let (running, face_normals): (Vec<f64>, Vec<Vector3<f32>>) = self
             .doubled_normals()
             .map(|doubled| {
                 total += doubled.norm();
-                total
+                (
+                    total,
+                    doubled.try_normalize(0.0).unwrap_or_default().cast::<f32>(),
+                )
             })
-            .collect();
+            .unzip();
         if !(total > 0.0 && total.is_finite()) {
             return Err(Error::parameter(
                 "mesh",
                 format!("has no area to sample ({} triangles)", self.triangles.len()),
             ));
         }
-        let face_normals = self.face_normals();
         let draw = |unit: usize, range: std::ops::Range<usize>| -> Drawn {
             let mut rng = ChaCha8Rng::seed_from_u64(sampling.seed);
             rng.set_stream(unit as u64);
