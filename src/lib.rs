@@ -176,6 +176,7 @@ pub use features::fpfh::Fpfh;
 pub use features::matching::{DescribedPoints, FeatureMatching};
 pub use hull::ConvexHull;
 pub use mesh::TriangleMesh;
+pub use mesh::poisson::{MAX_POISSON_DEPTH, PoissonSurface};
 pub use mesh::sampling::{MeshSampling, MeshSamplingMethod};
 pub use neighbors::index::NeighborIndex;
 pub use neighbors::lists::{Neighbor, NeighborLists, QuerySelf};
@@ -193,9 +194,9 @@ pub use registration::teaser::{
     CorrespondenceFit, MAX_TEASER_CORRESPONDENCES, TeaserPlusPlus, TeaserRegistration,
 };
 pub use sdk::{
-    IDENTITY, PASS_THROUGH_SDK_DEFAULTS, add_point_clouds, apply_transform_to_point_cloud,
-    calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box, calculate_plane_normal,
-    calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
+    IDENTITY, PASS_THROUGH_SDK_DEFAULTS, SDK_POISSON_DENSITY_TRIM, add_point_clouds,
+    apply_transform_to_point_cloud, calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box,
+    calculate_plane_normal, calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
     cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, convert_mesh_to_point_cloud,
     create_cylinder_mesh, create_plane_mesh, create_sphere_mesh, create_torus_mesh, estimate_principal_axes,
     estimate_principal_axis_within_radius, extract_point_cloud_features_using_fpfh,
@@ -208,7 +209,7 @@ pub use sdk::{
     filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
     filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
     project_point_cloud_to_plane_defined_by_point_normal, reconstruct_mesh_using_convex_hull,
-    register_point_clouds_using_centroid_translation,
+    reconstruct_mesh_using_poisson, register_point_clouds_using_centroid_translation,
     register_point_clouds_using_cuboid_translation_sampler_icp,
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_point_to_plane_icp,
     register_point_clouds_using_point_to_point_icp, register_point_clouds_using_rotation_sampler_icp,

@@ -6,6 +6,7 @@ mod base;
 mod hull;
 mod measures;
 mod merge;
+pub(crate) mod poisson;
 pub(crate) mod primitives;
 pub(crate) mod sampling;
 mod topology;

@@ -6,6 +6,7 @@
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::mesh::TriangleMesh;
+use crate::mesh::poisson::PoissonSurface;
 use crate::mesh::sampling::{MeshSampling, MeshSamplingMethod};
 use crate::transform::AffineTransform;
 
@@ -178,6 +179,47 @@ pub fn reconstruct_mesh_using_convex_hull(
 ) -> Result<TriangleMesh> {
     let _ = joggle_inputs;
     Ok(point_cloud.convex_hull()?.to_mesh())
+}
+
+/// The density trimming of [`reconstruct_mesh_using_poisson`], which the
+/// SDK applies without saying how much: vertices with under a tenth of the
+/// median vertex's sample density go (see [`PoissonSurface::density_trim`]).
+pub const SDK_POISSON_DENSITY_TRIM: f64 = 0.1;
+
+/// The SDK's `reconstruct_mesh_using_poisson`: [`PointCloud::poisson_surface`]
+/// with the SDK's parameters (defaults depth 8, width 0, scale 1.05), the
+/// screening weight 4 and [`SDK_POISSON_DENSITY_TRIM`], so the surface it
+/// invents far from the samples is cut away. `octree_width`, an integer in
+/// the SDK, is the cube's side in the cloud's units; 0 sizes it from the
+/// points.
+///
+/// # Errors
+/// As [`PointCloud::poisson_surface`]: no normals, `octree_depth` outside
+/// 3..=8, `scale_factor` not > 0, a width too small for the points, an
+/// empty, non-finite or single-point cloud.
+///
+/// ```
+/// use vitreous::{MeshSampling, TriangleMesh};
+///
+/// let samples = TriangleMesh::sphere(1.0, 40)?.sample_points(&MeshSampling::new(10_000))?;
+/// let surface = vitreous::reconstruct_mesh_using_poisson(&samples, 5, 0, 1.05)?;
+/// assert!(surface.is_watertight(), "a closed sample leaves nothing to trim");
+/// let bare = vitreous::PointCloud::new(samples.positions().to_vec());
+/// assert!(vitreous::reconstruct_mesh_using_poisson(&bare, 5, 0, 1.05).is_err());
+/// # Ok::<(), vitreous::Error>(())
+/// ```
+pub fn reconstruct_mesh_using_poisson(
+    point_cloud: &PointCloud,
+    octree_depth: u32,
+    octree_width: u32,
+    scale_factor: f64,
+) -> Result<TriangleMesh> {
+    let params = PoissonSurface::new()
+        .octree_depth(octree_depth)
+        .octree_width(f64::from(octree_width))
+        .scale_factor(scale_factor)
+        .density_trim(SDK_POISSON_DENSITY_TRIM);
+    point_cloud.poisson_surface(&params)
 }
 
 /// The SDK's `filter_point_cloud_using_mesh_convex_hull`: the points inside

@@ -29,9 +29,10 @@ pub use global_registration::{
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_teaserplusplus,
 };
 pub use mesh::{
-    IDENTITY, convert_mesh_to_point_cloud, create_cylinder_mesh, create_plane_mesh, create_sphere_mesh,
-    create_torus_mesh, filter_mesh_using_cylinder_base_removal, filter_point_cloud_using_mesh_convex_hull,
-    reconstruct_mesh_using_convex_hull,
+    IDENTITY, SDK_POISSON_DENSITY_TRIM, convert_mesh_to_point_cloud, create_cylinder_mesh, create_plane_mesh,
+    create_sphere_mesh, create_torus_mesh, filter_mesh_using_cylinder_base_removal,
+    filter_point_cloud_using_mesh_convex_hull, reconstruct_mesh_using_convex_hull,
+    reconstruct_mesh_using_poisson,
 };
 pub use neighborhoods::{
     cluster_point_cloud_based_on_density_jump, cluster_point_cloud_using_dbscan,

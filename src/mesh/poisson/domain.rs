@@ -1,0 +1,183 @@
+//! The reconstruction cube and its grid, and the samples in grid units with
+//! the surface area each stands for.
+
+use hashbrown::HashMap;
+use nalgebra::{Point3, Vector3};
+
+use super::PoissonSurface;
+use crate::error::{Error, Result};
+use crate::kernel::bounds::bounding_box;
+use crate::kernel::shards::table_hasher;
+
+/// Empty cells kept between the points and each face of the cube: the
+/// quadratic splat reaches a cell and a half from a sample, and the
+/// indicator is held at zero on the faces.
+const MARGIN_CELLS: f64 = 3.0;
+
+/// The density that sets each sample's area is counted in cubes of this
+/// many cells a side: a cell is smaller than the spacing of most clouds at
+/// depth 8, so counting in single cells would see one sample or none.
+pub(super) const DENSITY_CELLS: usize = 4;
+
+/// The cube of the reconstruction: `cells` cells a side of `cell` units
+/// from `origin`, nodes at the cell corners.
+pub(super) struct Domain {
+    pub(super) origin: [f64; 3],
+    pub(super) cell: f64,
+    pub(super) cells: usize,
+}
+
+impl Domain {
+    /// The cube centred on the points' bounding box, of side
+    /// `octree_width` or the box's longest side times `scale_factor`, grown
+    /// to keep [`MARGIN_CELLS`] around the points.
+    pub(super) fn around(positions: &[Point3<f32>], params: &PoissonSurface) -> Result<Domain> {
+        if positions.is_empty() {
+            return Err(Error::EmptyCloud {
+                operation: "Poisson reconstruction",
+            });
+        }
+        let (low, high) = bounding_box(positions)?;
+        let extent = (0..3).map(|axis| high[axis] - low[axis]).fold(0.0, f64::max);
+        if extent == 0.0 {
+            return Err(Error::Degenerate {
+                operation: "Poisson reconstruction",
+                reason: format!("all {} points coincide", positions.len()),
+            });
+        }
+        let cells = 1usize << params.octree_depth;
+        let least = extent * cells as f64 / (cells as f64 - 2.0 * MARGIN_CELLS);
+        let side = if params.octree_width > 0.0 {
+            if params.octree_width < least {
+                return Err(Error::parameter(
+                    "octree_width",
+                    format!(
+                        "{} does not hold the points' extent {extent} with {MARGIN_CELLS} cells to spare: it must be at least {least}",
+                        params.octree_width
+                    ),
+                ));
+            }
+            params.octree_width
+        } else {
+            (extent * params.scale_factor).max(least)
+        };
+        let origin = [0, 1, 2].map(|axis| 0.5 * (low[axis] + high[axis]) - 0.5 * side);
+        Ok(Domain {
+            origin,
+            cell: side / cells as f64,
+            cells,
+        })
+    }
+
+    /// Nodes along each side.
+    pub(super) fn side_nodes(&self) -> usize {
+        self.cells + 1
+    }
+
+    /// A point in grid units (node `(i, j, k)` at `[i, j, k]`) in the
+    /// cloud's units.
+    pub(super) fn position(&self, grid: [f64; 3]) -> Point3<f32> {
+        Point3::from([0, 1, 2].map(|axis| (self.origin[axis] + grid[axis] * self.cell) as f32))
+    }
+
+    /// The samples in grid units, their normals made unit and each weighted
+    /// by the area it stands for.
+    pub(super) fn samples(&self, positions: &[Point3<f32>], normals: &[Vector3<f32>]) -> Samples {
+        let points: Vec<[f64; 3]> = positions
+            .iter()
+            .map(|p| [0, 1, 2].map(|axis| (f64::from(p[axis]) - self.origin[axis]) / self.cell))
+            .collect();
+        let counts = density_counts(&points);
+        let weights: Vec<f64> = points
+            .iter()
+            .map(|point| (DENSITY_CELLS * DENSITY_CELLS) as f64 / f64::from(counts[&density_cube(point)]))
+            .collect();
+        let normals = normals
+            .iter()
+            .zip(&weights)
+            .map(|(normal, weight)| {
+                let unit = normal.cast::<f64>().try_normalize(0.0).unwrap_or_default();
+                [0, 1, 2].map(|axis| unit[axis] * weight)
+            })
+            .collect();
+        Samples {
+            points,
+            normals,
+            weights,
+        }
+    }
+}
+
+/// The density cube holding a point in grid units, packed in one key.
+pub(super) fn density_cube(point: &[f64; 3]) -> u64 {
+    let [x, y, z] = point.map(|c| (c as usize / DENSITY_CELLS) as u64);
+    (z << 42) | (y << 21) | x
+}
+
+/// The number of samples in each density cube.
+pub(super) fn density_counts(points: &[[f64; 3]]) -> HashMap<u64, u32, foldhash::fast::FixedState> {
+    let mut counts = HashMap::with_hasher(table_hasher());
+    for point in points {
+        *counts.entry(density_cube(point)).or_insert(0) += 1;
+    }
+    counts
+}
+
+/// The oriented samples in grid units.
+pub(super) struct Samples {
+    pub(super) points: Vec<[f64; 3]>,
+    /// Unit outward normals times the sample's weight.
+    pub(super) normals: Vec<[f64; 3]>,
+    /// The surface area each sample stands for, in cell faces.
+    pub(super) weights: Vec<f64>,
+}
+
+impl Samples {
+    /// The weighted mean of the trilinear `values` (a grid of
+    /// `side_nodes`³ nodes) at the samples: the level of the surface.
+    pub(super) fn mean_value(&self, values: &Grid) -> f64 {
+        let total: f64 = self.weights.iter().sum();
+        let sum: f64 = self
+            .points
+            .iter()
+            .zip(&self.weights)
+            .map(|(point, weight)| weight * values.trilinear(point))
+            .sum();
+        sum / total
+    }
+}
+
+/// Values at the nodes of a cube of `side` nodes a side, x fastest.
+pub(super) struct Grid {
+    pub(super) side: usize,
+    pub(super) values: Vec<f32>,
+}
+
+impl Grid {
+    /// The node index of `[i, j, k]`.
+    pub(super) fn index(&self, [i, j, k]: [usize; 3]) -> usize {
+        (k * self.side + j) * self.side + i
+    }
+
+    /// The trilinear interpolation of the values at a point in grid units
+    /// inside the cube.
+    pub(super) fn trilinear(&self, point: &[f64; 3]) -> f64 {
+        let base = point.map(|c| (c.floor() as usize).min(self.side - 2));
+        let fraction = [0, 1, 2].map(|axis| point[axis] - base[axis] as f64);
+        let mut sum = 0.0;
+        for corner in 0..8 {
+            let mut weight = 1.0;
+            let mut node = base;
+            for axis in 0..3 {
+                if corner >> axis & 1 == 1 {
+                    weight *= fraction[axis];
+                    node[axis] += 1;
+                } else {
+                    weight *= 1.0 - fraction[axis];
+                }
+            }
+            sum += weight * f64::from(self.values[self.index(node)]);
+        }
+        sum
+    }
+}

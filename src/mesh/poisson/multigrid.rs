@@ -1,0 +1,306 @@
+//! The indicator function: `(GᵀG + S) χ = Gᵀ V` on the finest grid, with
+//! `GᵀG` the 7-point Laplacian, `S` the screening and χ held at zero on the
+//! cube's faces, solved by multigrid V-cycles. Coarser levels halve the
+//! cells a side down to four; their operators are the Laplacian rescaled
+//! to the finest grid's units plus the screening restricted to them.
+//! Weighted Jacobi smoothing, full-weighting restriction and trilinear
+//! prolongation: every node's update reads only the previous sweep, so
+//! each sweep is parallel over slabs and the same bytes on any thread
+//! count.
+
+use super::domain::{Domain, Grid, Samples};
+use super::field;
+use super::screening::Screening;
+use crate::kernel::parallel;
+
+/// Jacobi's damping, the smoothing optimum for the 7-point Laplacian.
+const DAMPING: f32 = 6.0 / 7.0;
+
+/// Sweeps before and after each coarse correction.
+const SMOOTHING_SWEEPS: usize = 2;
+
+/// Sweeps that solve the coarsest level (27 unknowns).
+const COARSEST_SWEEPS: usize = 60;
+
+/// The solve stops once the residual is this small relative to the
+/// right-hand side, about what f32 arithmetic resolves.
+const TOLERANCE: f64 = 1e-5;
+
+/// And after this many conjugate-gradient steps in any case (eight to ten
+/// reach the tolerance on scans).
+const MAX_ITERATIONS: usize = 30;
+
+/// One level of the hierarchy.
+struct Level {
+    side: usize,
+    laplacian: f32,
+    diagonal: Vec<f32>,
+    screening: Screening,
+    x: Vec<f32>,
+    b: Vec<f32>,
+    scratch: Vec<f32>,
+}
+
+impl Level {
+    fn new(side: usize, shift: u32, samples: &Samples, point_weight: f64) -> Level {
+        let len = side * side * side;
+        let laplacian = 1.0 / (1u32 << (2 * shift)) as f32;
+        let screening = Screening::assemble(samples, shift, side, point_weight);
+        let mut diagonal = vec![6.0 * laplacian; len];
+        screening.add_diagonal(&mut diagonal);
+        Level {
+            side,
+            laplacian,
+            diagonal,
+            screening,
+            x: vec![0.0; len],
+            b: vec![0.0; len],
+            scratch: vec![0.0; len],
+        }
+    }
+
+    /// `scratch = b - A x` at the interior nodes, 0 on the faces.
+    fn residual(&mut self) {
+        let mut scratch = std::mem::take(&mut self.scratch);
+        self.subtract_operator(&self.x, Some(&self.b), &mut scratch);
+        self.scratch = scratch;
+    }
+
+    /// `out = rhs - A input` (`rhs` 0 when `None`) at the interior nodes, 0
+    /// on the faces.
+    fn subtract_operator(&self, input: &[f32], rhs: Option<&[f32]>, out: &mut [f32]) {
+        let side = self.side;
+        let plane = side * side;
+        let laplacian = self.laplacian;
+        parallel::map_units_mut(out, plane, |k, slab| {
+            slab.fill(0.0);
+            if k == 0 || k == side - 1 {
+                return;
+            }
+            for j in 1..side - 1 {
+                let row = k * plane + j * side;
+                let centre = &input[row..row + side];
+                let [south, north, below, above] = [row - side, row + side, row - plane, row + plane]
+                    .map(|start| &input[start..start + side]);
+                let out = &mut slab[j * side..(j + 1) * side];
+                for i in 1..side - 1 {
+                    let neighbours =
+                        centre[i - 1] + centre[i + 1] + south[i] + north[i] + below[i] + above[i];
+                    out[i] = -laplacian * (6.0 * centre[i] - neighbours);
+                }
+                if let Some(rhs) = rhs {
+                    for (o, r) in out.iter_mut().zip(&rhs[row..row + side]).take(side - 1).skip(1) {
+                        *o += r;
+                    }
+                }
+            }
+        });
+        self.screening.subtract_product(input, out);
+        clear_faces(out, side);
+    }
+
+    /// One damped Jacobi sweep.
+    fn smooth(&mut self) {
+        self.residual();
+        let (scratch, diagonal) = (&self.scratch, &self.diagonal);
+        parallel::map_chunks_mut(&mut self.x, |chunk, values| {
+            let start = chunk * parallel::CHUNK_LEN;
+            for (offset, value) in values.iter_mut().enumerate() {
+                *value += DAMPING * scratch[start + offset] / diagonal[start + offset];
+            }
+        });
+    }
+}
+
+/// `Σ a b` in f64, summed per chunk in order.
+fn dot(a: &[f32], b: &[f32]) -> f64 {
+    parallel::map_chunks(a, |chunk, values| {
+        let start = chunk * parallel::CHUNK_LEN;
+        values
+            .iter()
+            .zip(&b[start..start + values.len()])
+            .map(|(x, y)| f64::from(*x) * f64::from(*y))
+            .sum::<f64>()
+    })
+    .iter()
+    .sum()
+}
+
+/// `target += scale * values`.
+fn add_scaled(target: &mut [f32], scale: f64, values: &[f32]) {
+    let scale = scale as f32;
+    parallel::map_chunks_mut(target, |chunk, part| {
+        let start = chunk * parallel::CHUNK_LEN;
+        let end = start + part.len();
+        for (t, v) in part.iter_mut().zip(&values[start..end]) {
+            *t += scale * v;
+        }
+    });
+}
+
+/// Zeroes the nodes on the cube's faces, where the screening's blocks of
+/// border cells reach.
+fn clear_faces(values: &mut [f32], side: usize) {
+    let plane = side * side;
+    parallel::map_units_mut(values, plane, |k, slab| {
+        if k == 0 || k == side - 1 {
+            slab.fill(0.0);
+            return;
+        }
+        for j in 0..side {
+            slab[j * side] = 0.0;
+            slab[j * side + side - 1] = 0.0;
+        }
+        slab[..side].fill(0.0);
+        slab[plane - side..].fill(0.0);
+    });
+}
+
+/// The coarse right-hand side: the fine residual averaged with weights
+/// 1, 1/2, 1/4, 1/8 (over 8) for the node itself, its face, edge and
+/// corner neighbours.
+fn restrict(fine: &[f32], fine_side: usize, coarse: &mut [f32], coarse_side: usize) {
+    let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
+    parallel::map_units_mut(coarse, plane, |k, slab| {
+        slab.fill(0.0);
+        if k == 0 || k == coarse_side - 1 {
+            return;
+        }
+        for j in 1..coarse_side - 1 {
+            for i in 1..coarse_side - 1 {
+                let centre = 2 * k * fine_plane + 2 * j * fine_side + 2 * i;
+                let mut sum = 0.0;
+                for dz in [-1isize, 0, 1] {
+                    for dy in [-1isize, 0, 1] {
+                        for dx in [-1isize, 0, 1] {
+                            let weight = [dx, dy, dz]
+                                .iter()
+                                .map(|d| if *d == 0 { 1.0 } else { 0.5 })
+                                .product::<f32>();
+                            let n = centre as isize + dz * fine_plane as isize + dy * fine_side as isize + dx;
+                            sum += weight * fine[n as usize];
+                        }
+                    }
+                }
+                slab[j * coarse_side + i] = sum / 8.0;
+            }
+        }
+    });
+}
+
+/// `fine += P coarse`, `P` trilinear interpolation: per fine row, the up
+/// to four coarse rows it lies between, then along the row.
+fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: usize) {
+    let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
+    let parents = |i: usize| -> [(usize, f32); 2] {
+        if i % 2 == 0 {
+            [(i / 2, 1.0), (i / 2, 0.0)]
+        } else {
+            [(i / 2, 0.5), (i / 2 + 1, 0.5)]
+        }
+    };
+    parallel::map_units_mut(fine, fine_plane, |k, slab| {
+        let mut row = vec![0.0f32; coarse_side];
+        for j in 0..fine_side {
+            row.fill(0.0);
+            for (pk, wk) in parents(k) {
+                for (pj, wj) in parents(j) {
+                    let weight = wk * wj;
+                    if weight != 0.0 {
+                        let start = pk * plane + pj * coarse_side;
+                        for (r, c) in row.iter_mut().zip(&coarse[start..start + coarse_side]) {
+                            *r += weight * c;
+                        }
+                    }
+                }
+            }
+            let out = &mut slab[j * fine_side..(j + 1) * fine_side];
+            for (i, value) in out.iter_mut().enumerate() {
+                *value += if i % 2 == 0 {
+                    row[i / 2]
+                } else {
+                    0.5 * (row[i / 2] + row[i / 2 + 1])
+                };
+            }
+        }
+    });
+}
+
+/// One V-cycle from `levels[0]` down.
+fn v_cycle(levels: &mut [Level]) {
+    let (level, coarser) = levels.split_first_mut().expect("a V-cycle needs a level");
+    let Some(next) = coarser.first_mut() else {
+        for _ in 0..COARSEST_SWEEPS {
+            level.smooth();
+        }
+        return;
+    };
+    for _ in 0..SMOOTHING_SWEEPS {
+        level.smooth();
+    }
+    level.residual();
+    restrict(&level.scratch, level.side, &mut next.b, next.side);
+    next.x.fill(0.0);
+    v_cycle(coarser);
+    let next = &coarser[0];
+    prolong_add(&next.x, next.side, &mut level.x, level.side);
+    for _ in 0..SMOOTHING_SWEEPS {
+        level.smooth();
+    }
+}
+
+/// χ at every node of the domain's grid, by conjugate gradients
+/// preconditioned with one V-cycle (symmetric: as many sweeps before as
+/// after, restriction the transpose of prolongation over 8), from zero.
+pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Grid {
+    let side = domain.side_nodes();
+    let mut levels = Vec::new();
+    let (mut level_side, mut shift) = (side, 0);
+    while level_side >= 5 {
+        levels.push(Level::new(level_side, shift, samples, point_weight));
+        level_side = (level_side - 1) / 2 + 1;
+        shift += 1;
+    }
+    // The finest level's `b` holds the residual and its `x` the
+    // preconditioned residual, so the solve needs only three more grids.
+    levels[0].b = field::divergence(samples, side).values;
+    clear_faces(&mut levels[0].b, side);
+    let rhs_norm = dot(&levels[0].b, &levels[0].b).sqrt();
+    let mut x = vec![0.0f32; levels[0].b.len()];
+    if rhs_norm == 0.0 {
+        return Grid { side, values: x };
+    }
+    let precondition = |levels: &mut [Level]| {
+        levels[0].x.fill(0.0);
+        v_cycle(levels);
+        dot(&levels[0].b, &levels[0].x)
+    };
+    let mut rz = precondition(&mut levels);
+    let mut direction = levels[0].x.clone();
+    let mut product = vec![0.0f32; x.len()];
+    for _ in 0..MAX_ITERATIONS {
+        levels[0].subtract_operator(&direction, None, &mut product);
+        let curvature = -dot(&direction, &product);
+        if curvature <= 0.0 {
+            break;
+        }
+        let step = rz / curvature;
+        add_scaled(&mut x, step, &direction);
+        add_scaled(&mut levels[0].b, step, &product);
+        if dot(&levels[0].b, &levels[0].b).sqrt() < TOLERANCE * rhs_norm {
+            break;
+        }
+        let rz_next = precondition(&mut levels);
+        let beta = (rz_next / rz) as f32;
+        rz = rz_next;
+        let z = &levels[0].x;
+        parallel::map_chunks_mut(&mut direction, |chunk, part| {
+            let start = chunk * parallel::CHUNK_LEN;
+            let end = start + part.len();
+            for (d, zv) in part.iter_mut().zip(&z[start..end]) {
+                *d = zv + beta * *d;
+            }
+        });
+    }
+    Grid { side, values: x }
+}

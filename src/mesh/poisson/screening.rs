@@ -1,0 +1,130 @@
+//! The screening term of one grid level: `Σ w b bᵀ` over the samples, with
+//! `b` a sample's eight trilinear weights at the corners of its cell, kept
+//! as one symmetric 8x8 block per occupied cell.
+
+use super::domain::Samples;
+use crate::kernel::parallel;
+
+/// The upper triangle of a symmetric 8x8 block, row by row.
+const BLOCK_LEN: usize = 36;
+
+/// The position of entry `(row, column)`, `row <= column`, in a block.
+fn packed(row: usize, column: usize) -> usize {
+    row * 8 - row * (row + 1) / 2 + column
+}
+
+/// One occupied cell: the node index of its lowest corner and its block.
+struct Block {
+    base: usize,
+    matrix: [f32; BLOCK_LEN],
+}
+
+/// The screening blocks of one level.
+pub(super) struct Screening {
+    blocks: Vec<Block>,
+    corners: [usize; 8],
+}
+
+impl Screening {
+    /// The blocks of the level `shift` levels coarser than the samples'
+    /// grid, whose `side` nodes a side span the same cube: each sample
+    /// weighs `point_weight` times its area, over `8^shift`, which makes the
+    /// block the Galerkin restriction of the finest one (trilinear
+    /// interpolation from the coarser grid is exact on the finer).
+    /// Accumulated in f64 per cell in sample order.
+    pub(super) fn assemble(samples: &Samples, shift: u32, side: usize, point_weight: f64) -> Screening {
+        let corners = [
+            0,
+            1,
+            side,
+            side + 1,
+            side * side,
+            side * side + 1,
+            side * side + side,
+            side * side + side + 1,
+        ];
+        let mut blocks = Vec::new();
+        if point_weight > 0.0 {
+            let scale = f64::from(1u32 << shift);
+            let located: Vec<([usize; 3], [f64; 3])> = samples
+                .points
+                .iter()
+                .map(|point| {
+                    let scaled = point.map(|c| c / scale);
+                    let cell = scaled.map(|c| (c.floor() as usize).min(side - 2));
+                    (cell, [0, 1, 2].map(|axis| scaled[axis] - cell[axis] as f64))
+                })
+                .collect();
+            let mut order: Vec<(usize, u32)> = located
+                .iter()
+                .enumerate()
+                .map(|(index, (cell, _))| ((cell[2] * side + cell[1]) * side + cell[0], index as u32))
+                .collect();
+            parallel::sort_unstable_by_key(&mut order, |&entry| entry);
+            let weight_scale = point_weight / scale.powi(3);
+            for run in order.chunk_by(|a, b| a.0 == b.0) {
+                let mut sums = [0.0f64; BLOCK_LEN];
+                for &(_, index) in run {
+                    let index = index as usize;
+                    let weights = trilinear_weights(&located[index].1);
+                    let weight = weight_scale * samples.weights[index];
+                    for row in 0..8 {
+                        for column in row..8 {
+                            sums[packed(row, column)] += weight * weights[row] * weights[column];
+                        }
+                    }
+                }
+                blocks.push(Block {
+                    base: run[0].0,
+                    matrix: sums.map(|s| s as f32),
+                });
+            }
+        }
+        Screening { blocks, corners }
+    }
+
+    /// Adds each node's diagonal entry to `diagonal`.
+    pub(super) fn add_diagonal(&self, diagonal: &mut [f32]) {
+        for block in &self.blocks {
+            for (corner, offset) in self.corners.iter().enumerate() {
+                diagonal[block.base + offset] += block.matrix[packed(corner, corner)];
+            }
+        }
+    }
+
+    /// `out -= S x`. Serial in cell order, so the same bytes on any thread
+    /// count; the blocks are a thin shell of the grid.
+    pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32]) {
+        for block in &self.blocks {
+            let values = self.corners.map(|offset| x[block.base + offset]);
+            for row in 0..8 {
+                let mut sum = 0.0;
+                for (column, value) in values.iter().enumerate() {
+                    let entry = if row <= column {
+                        packed(row, column)
+                    } else {
+                        packed(column, row)
+                    };
+                    sum += block.matrix[entry] * value;
+                }
+                out[block.base + self.corners[row]] -= sum;
+            }
+        }
+    }
+}
+
+/// The trilinear weights of the eight corners of a cell (corner bits x, y,
+/// z) at `fraction` inside it.
+pub(super) fn trilinear_weights(fraction: &[f64; 3]) -> [f64; 8] {
+    std::array::from_fn(|corner| {
+        (0..3)
+            .map(|axis| {
+                if corner >> axis & 1 == 1 {
+                    fraction[axis]
+                } else {
+                    1.0 - fraction[axis]
+                }
+            })
+            .product()
+    })
+}

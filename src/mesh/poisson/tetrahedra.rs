@@ -1,0 +1,151 @@
+//! The level set of a grid function by marching tetrahedra: each cell cut
+//! into six tetrahedra around its main diagonal (Kuhn's triangulation,
+//! which neighbouring cells share on their common faces), the surface in
+//! each tetrahedron one triangle or two where the linear interpolation of
+//! the corner values crosses the level. Vertices are shared through the
+//! grid edge they lie on, so the surface is closed wherever it stays
+//! inside the grid, and every triangle faces from the high side (inside)
+//! to the low.
+
+use hashbrown::HashMap;
+use nalgebra::Vector3;
+
+use super::domain::{Domain, Grid};
+use crate::kernel::parallel;
+use crate::kernel::shards::table_hasher;
+use crate::mesh::TriangleMesh;
+
+/// The six tetrahedra of a cell, as corners (bits x, y, z): each a path
+/// from corner 0 to corner 7 adding one axis at a time.
+const TETRAHEDRA: [[usize; 4]; 6] = [
+    [0, 1, 3, 7],
+    [0, 1, 5, 7],
+    [0, 2, 3, 7],
+    [0, 2, 6, 7],
+    [0, 4, 5, 7],
+    [0, 4, 6, 7],
+];
+
+/// A point on a grid edge: the edge's lower node, times 8, plus the bits
+/// of the step to its upper node.
+type EdgeKey = u64;
+
+/// The surface of `grid - level` at zero, in the cloud's units.
+pub(super) fn extract(domain: &Domain, grid: &Grid, level: f64) -> TriangleMesh {
+    let side = grid.side;
+    let plane = side * side;
+    let offsets: [usize; 8] =
+        std::array::from_fn(|corner| (corner & 1) + (corner >> 1 & 1) * side + (corner >> 2) * plane);
+    let slabs: Vec<usize> = (0..side - 1).collect();
+    let pieces = parallel::map_collect(&slabs, |&k| {
+        let mut triangles: Vec<[EdgeKey; 3]> = Vec::new();
+        for j in 0..side - 1 {
+            for i in 0..side - 1 {
+                let base = k * plane + j * side + i;
+                let values = offsets.map(|offset| f64::from(grid.values[base + offset]) - level);
+                let inside = values.map(|v| v > 0.0);
+                if inside.iter().all(|&b| b) || inside.iter().all(|&b| !b) {
+                    continue;
+                }
+                for tetrahedron in TETRAHEDRA {
+                    cut(tetrahedron, &values, &inside, base, &offsets, &mut triangles);
+                }
+            }
+        }
+        triangles
+    });
+    let mut indices: HashMap<EdgeKey, u32, _> = HashMap::with_hasher(table_hasher());
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::with_capacity(pieces.iter().map(Vec::len).sum());
+    for piece in &pieces {
+        for keys in piece {
+            triangles.push(keys.map(|key| {
+                *indices.entry(key).or_insert_with(|| {
+                    vertices.push(domain.position(edge_point(grid, key, level)));
+                    (vertices.len() - 1) as u32
+                })
+            }));
+        }
+    }
+    TriangleMesh {
+        vertices,
+        triangles,
+        vertex_normals: None,
+        vertex_colors: None,
+    }
+}
+
+/// The triangles of one tetrahedron, appended as edge keys.
+fn cut(
+    tetrahedron: [usize; 4],
+    values: &[f64; 8],
+    inside: &[bool; 8],
+    base: usize,
+    offsets: &[usize; 8],
+    triangles: &mut Vec<[EdgeKey; 3]>,
+) {
+    let (high, low): (Vec<usize>, Vec<usize>) = tetrahedron.into_iter().partition(|&corner| inside[corner]);
+    let corner_position = |corner: usize| {
+        Vector3::new(
+            (corner & 1) as f64,
+            (corner >> 1 & 1) as f64,
+            (corner >> 2) as f64,
+        )
+    };
+    let crossing = |a: usize, b: usize| -> (EdgeKey, Vector3<f64>) {
+        let (lower, upper) = if a < b { (a, b) } else { (b, a) };
+        let t = values[lower] / (values[lower] - values[upper]);
+        let point = corner_position(lower) + (corner_position(upper) - corner_position(lower)) * t;
+        (
+            ((base + offsets[lower]) as u64) << 3 | (lower ^ upper) as u64,
+            point,
+        )
+    };
+    let outward: Vector3<f64> = low.iter().map(|&c| corner_position(c)).sum::<Vector3<f64>>()
+        / low.len() as f64
+        - high.iter().map(|&c| corner_position(c)).sum::<Vector3<f64>>() / high.len() as f64;
+    let mut emit = |points: [(EdgeKey, Vector3<f64>); 3]| {
+        let normal = (points[1].1 - points[0].1).cross(&(points[2].1 - points[0].1));
+        let keys = points.map(|(key, _)| key);
+        triangles.push(if normal.dot(&outward) < 0.0 {
+            [keys[0], keys[2], keys[1]]
+        } else {
+            keys
+        });
+    };
+    match (high.as_slice(), low.as_slice()) {
+        ([lone], rest) | (rest, [lone]) if rest.len() == 3 => {
+            emit([
+                crossing(*lone, rest[0]),
+                crossing(*lone, rest[1]),
+                crossing(*lone, rest[2]),
+            ]);
+        }
+        ([h0, h1], [l0, l1]) => {
+            let quad = [
+                crossing(*h0, *l0),
+                crossing(*h0, *l1),
+                crossing(*h1, *l1),
+                crossing(*h1, *l0),
+            ];
+            emit([quad[0], quad[1], quad[2]]);
+            emit([quad[0], quad[2], quad[3]]);
+        }
+        _ => {}
+    }
+}
+
+/// The point of an edge key in grid units, where the values cross the level.
+fn edge_point(grid: &Grid, key: EdgeKey, level: f64) -> [f64; 3] {
+    let lower = (key >> 3) as usize;
+    let step = (key & 7) as usize;
+    let side = grid.side;
+    let upper = lower + (step & 1) + (step >> 1 & 1) * side + (step >> 2) * side * side;
+    let (a, b) = (
+        f64::from(grid.values[lower]) - level,
+        f64::from(grid.values[upper]) - level,
+    );
+    let t = a / (a - b);
+    let node = [lower % side, lower / side % side, lower / (side * side)];
+    [0, 1, 2].map(|axis| node[axis] as f64 + t * (step >> axis & 1) as f64)
+}
