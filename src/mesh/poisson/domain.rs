@@ -17,7 +17,7 @@ const MARGIN_CELLS: f64 = 3.0;
 /// The density that sets each sample's area is counted in cubes of this
 /// many cells a side: a cell is smaller than the spacing of most clouds at
 /// depth 8, so counting in single cells would see one sample or none.
-pub(super) const DENSITY_CELLS: usize = 4;
+const DENSITY_CELLS: usize = 4;
 
 /// The cube of the reconstruction: `cells` cells a side of `cell` units
 /// from `origin`, nodes at the cell corners.
@@ -87,10 +87,13 @@ impl Domain {
             .iter()
             .map(|p| [0, 1, 2].map(|axis| (f64::from(p[axis]) - self.origin[axis]) / self.cell))
             .collect();
-        let counts = density_counts(&points);
+        let counts = density_counts(&points, DENSITY_CELLS);
         let weights: Vec<f64> = points
             .iter()
-            .map(|point| (DENSITY_CELLS * DENSITY_CELLS) as f64 / f64::from(counts[&density_cube(point)]))
+            .map(|point| {
+                (DENSITY_CELLS * DENSITY_CELLS) as f64
+                    / f64::from(counts[&density_cube(point, DENSITY_CELLS)])
+            })
             .collect();
         let normals = normals
             .iter()
@@ -108,17 +111,21 @@ impl Domain {
     }
 }
 
-/// The density cube holding a point in grid units, packed in one key.
-pub(super) fn density_cube(point: &[f64; 3]) -> u64 {
-    let [x, y, z] = point.map(|c| (c as usize / DENSITY_CELLS) as u64);
+/// The cube of `cells` cells a side holding a point in grid units, packed
+/// in one key.
+pub(super) fn density_cube(point: &[f64; 3], cells: usize) -> u64 {
+    let [x, y, z] = point.map(|c| (c as usize / cells) as u64);
     (z << 42) | (y << 21) | x
 }
 
-/// The number of samples in each density cube.
-pub(super) fn density_counts(points: &[[f64; 3]]) -> HashMap<u64, u32, foldhash::fast::FixedState> {
+/// The number of samples in each cube of `cells` cells a side.
+pub(super) fn density_counts(
+    points: &[[f64; 3]],
+    cells: usize,
+) -> HashMap<u64, u32, foldhash::fast::FixedState> {
     let mut counts = HashMap::with_hasher(table_hasher());
     for point in points {
-        *counts.entry(density_cube(point)).or_insert(0) += 1;
+        *counts.entry(density_cube(point, cells)).or_insert(0) += 1;
     }
     counts
 }
@@ -162,22 +169,33 @@ impl Grid {
     /// The trilinear interpolation of the values at a point in grid units
     /// inside the cube.
     pub(super) fn trilinear(&self, point: &[f64; 3]) -> f64 {
-        let base = point.map(|c| (c.floor() as usize).min(self.side - 2));
+        self.trilinear_with_gradient(point).0
+    }
+
+    /// The trilinear interpolation and its gradient (within the cell
+    /// holding the point; the gradient jumps across cell faces).
+    pub(super) fn trilinear_with_gradient(&self, point: &[f64; 3]) -> (f64, [f64; 3]) {
+        let base = point.map(|c| (c.max(0.0).floor() as usize).min(self.side - 2));
         let fraction = [0, 1, 2].map(|axis| point[axis] - base[axis] as f64);
-        let mut sum = 0.0;
+        let (mut value, mut gradient) = (0.0, [0.0; 3]);
         for corner in 0..8 {
-            let mut weight = 1.0;
-            let mut node = base;
-            for axis in 0..3 {
-                if corner >> axis & 1 == 1 {
-                    weight *= fraction[axis];
-                    node[axis] += 1;
+            let bits = [0, 1, 2].map(|axis| corner >> axis & 1 == 1);
+            let factors = [0, 1, 2].map(|axis| {
+                if bits[axis] {
+                    fraction[axis]
                 } else {
-                    weight *= 1.0 - fraction[axis];
+                    1.0 - fraction[axis]
                 }
+            });
+            let node = [0, 1, 2].map(|axis| base[axis] + usize::from(bits[axis]));
+            let corner_value = f64::from(self.values[self.index(node)]);
+            value += factors[0] * factors[1] * factors[2] * corner_value;
+            for axis in 0..3 {
+                let slope = if bits[axis] { 1.0 } else { -1.0 };
+                let others: f64 = (0..3).filter(|&a| a != axis).map(|a| factors[a]).product();
+                gradient[axis] += slope * others * corner_value;
             }
-            sum += weight * f64::from(self.values[self.index(node)]);
         }
-        sum
+        (value, gradient)
     }
 }

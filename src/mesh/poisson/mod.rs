@@ -58,7 +58,7 @@ pub struct PoissonSurface {
     /// Removes the vertices whose sample density is below this fraction of
     /// the median vertex's, with their triangles: the surface the solve
     /// invents across holes and open borders, far from any sample. Density
-    /// is the number of samples within about six cells. 0 (the default)
+    /// is the number of samples within three to six cells. 0 (the default)
     /// keeps every vertex, and so a closed surface.
     pub density_trim: f64,
 }

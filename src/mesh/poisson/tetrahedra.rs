@@ -61,12 +61,15 @@ pub(super) fn extract(domain: &Domain, grid: &Grid, level: f64) -> TriangleMesh 
         for keys in piece {
             triangles.push(keys.map(|key| {
                 *indices.entry(key).or_insert_with(|| {
-                    vertices.push(domain.position(edge_point(grid, key, level)));
+                    vertices.push(edge_point(grid, key, level));
                     (vertices.len() - 1) as u32
                 })
             }));
         }
     }
+    let vertices = parallel::map_collect(&vertices, |point| {
+        domain.position(onto_level(grid, *point, level))
+    });
     TriangleMesh {
         vertices,
         triangles,
@@ -133,6 +136,30 @@ fn cut(
         }
         _ => {}
     }
+}
+
+/// Newton steps that move a point from where the linear interpolation
+/// along its tetrahedron edge crosses the level to where the trilinear
+/// interpolation of the cell does: on the cells' long diagonals the linear
+/// one misplaces the surface by up to half a cell.
+const NEWTON_STEPS: usize = 3;
+
+/// `point` (grid units) moved along the trilinear gradient onto the level,
+/// each step at most half a cell.
+fn onto_level(grid: &Grid, mut point: [f64; 3], level: f64) -> [f64; 3] {
+    for _ in 0..NEWTON_STEPS {
+        let (value, gradient) = grid.trilinear_with_gradient(&point);
+        let squared: f64 = gradient.iter().map(|g| g * g).sum();
+        if squared == 0.0 {
+            break;
+        }
+        let scale = (value - level) / squared;
+        let step = gradient.map(|g| -scale * g);
+        let length = step.iter().map(|s| s * s).sum::<f64>().sqrt();
+        let shrink = if length > 0.5 { 0.5 / length } else { 1.0 };
+        point = [0, 1, 2].map(|axis| point[axis] + shrink * step[axis]);
+    }
+    point
 }
 
 /// The point of an edge key in grid units, where the values cross the level.

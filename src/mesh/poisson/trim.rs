@@ -2,32 +2,39 @@
 //! sample, which the solve invents to close holes and open borders, and
 //! the triangles that use them.
 
-use super::domain::{DENSITY_CELLS, Domain, Samples, density_counts, density_cube};
+use super::domain::{Domain, Samples, density_counts, density_cube};
 use crate::mesh::TriangleMesh;
 
-/// `surface` without the vertices whose density (samples in the 3x3x3
-/// density cubes around the vertex's) is below `ratio` times the median
+/// Density is counted in cubes of this many cells a side: a vertex's is the
+/// number of samples in the 3x3x3 cubes around its own, all within three
+/// to six cells.
+const TRIM_CELLS: usize = 2;
+
+/// `surface` without the vertices whose density is below `ratio` times the median
 /// vertex's, nor the triangles using them; unchanged when `ratio` is 0.
 pub(super) fn trimmed(surface: TriangleMesh, domain: &Domain, samples: &Samples, ratio: f64) -> TriangleMesh {
     if ratio == 0.0 || surface.vertices.is_empty() {
         return surface;
     }
-    let counts = density_counts(&samples.points);
-    let cubes = (domain.cells / DENSITY_CELLS) as i64;
+    let counts = density_counts(&samples.points, TRIM_CELLS);
+    let cubes = (domain.cells / TRIM_CELLS) as i64;
     let densities: Vec<u32> = surface
         .vertices
         .iter()
         .map(|vertex| {
             let grid = [0, 1, 2].map(|axis| (f64::from(vertex[axis]) - domain.origin[axis]) / domain.cell);
-            let cube = grid.map(|c| (c.max(0.0) as usize / DENSITY_CELLS) as i64);
+            let cube = grid.map(|c| (c.max(0.0) as usize / TRIM_CELLS) as i64);
             let mut density = 0;
             for dz in -1..=1 {
                 for dy in -1..=1 {
                     for dx in -1..=1 {
                         let near = [cube[0] + dx, cube[1] + dy, cube[2] + dz];
                         if near.iter().all(|c| (0..cubes).contains(c)) {
-                            let centre = near.map(|c| (c as usize * DENSITY_CELLS) as f64);
-                            density += counts.get(&density_cube(&centre)).copied().unwrap_or(0);
+                            let centre = near.map(|c| (c as usize * TRIM_CELLS) as f64);
+                            density += counts
+                                .get(&density_cube(&centre, TRIM_CELLS))
+                                .copied()
+                                .unwrap_or(0);
                         }
                     }
                 }
