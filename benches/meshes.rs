@@ -2,7 +2,9 @@
 //! 100k Poisson-disk points thinned from 500k) beside a plain serial
 //! uniform sampler, and the crop of the 1M-point tabletop by the padded
 //! hull of a posed sphere mesh beside a plain serial loop over the hull's
-//! face planes.
+//! face planes; screened Poisson reconstruction at depth 8 from 100k
+//! oriented samples of a sphere, a torus and an open cap (trimmed), beside
+//! the unscreened solve of 2006 on the same grid.
 //!
 //! `cargo bench --bench meshes`
 
@@ -12,7 +14,9 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use vitreous::{AffineTransform, IDENTITY, MeshSampling, MeshSamplingMethod, TriangleMesh};
+use vitreous::{
+    AffineTransform, IDENTITY, MeshSampling, MeshSamplingMethod, PointCloud, PoissonSurface, TriangleMesh,
+};
 
 /// Uniform points the plain way: running sums of the areas, one serial
 /// stream, a binary search and the square-root warp per point.
@@ -108,5 +112,50 @@ fn meshes(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, meshes);
+/// 100k oriented samples of the scene: a unit sphere, a torus of radii 1
+/// and 0.35, or the sphere's upper half (an open scan).
+fn poisson_scene(name: &str) -> PointCloud {
+    let sampling = MeshSampling::new(100_000).seed(3);
+    match name {
+        "sphere" => TriangleMesh::sphere(1.0, 400)
+            .unwrap()
+            .sample_points(&sampling)
+            .unwrap(),
+        "torus" => TriangleMesh::torus(1.0, 0.35, 400, 200)
+            .unwrap()
+            .sample_points(&sampling)
+            .unwrap(),
+        _ => {
+            let whole = TriangleMesh::sphere(1.0, 400)
+                .unwrap()
+                .sample_points(&MeshSampling::new(200_000).seed(3))
+                .unwrap();
+            let upper: Vec<usize> = (0..whole.len())
+                .filter(|&i| whole.positions()[i].z > 0.0)
+                .collect();
+            whole.select(&upper).unwrap()
+        }
+    }
+}
+
+fn poisson(c: &mut Criterion) {
+    let mut group = c.benchmark_group("mesh_poisson");
+    group.sample_size(10);
+    for name in ["sphere", "torus", "open cap"] {
+        let cloud = poisson_scene(name);
+        let trim = if name == "open cap" { 0.1 } else { 0.0 };
+        let params = PoissonSurface::new().density_trim(trim);
+        group.throughput(Throughput::Elements(cloud.len() as u64));
+        group.bench_function(BenchmarkId::new("depth 8", name), |b| {
+            b.iter(|| cloud.poisson_surface(black_box(&params)).unwrap())
+        });
+        let unscreened = params.clone().point_weight(0.0);
+        group.bench_function(BenchmarkId::new("reference: unscreened depth 8", name), |b| {
+            b.iter(|| cloud.poisson_surface(black_box(&unscreened)).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, meshes, poisson);
 criterion_main!(benches);

@@ -69,6 +69,7 @@
 //! | meshes | [`convert_mesh_to_point_cloud`] | [`TriangleMesh::sample_points`] with [`MeshSampling`] and [`MeshSamplingMethod`] |
 //! | meshes | [`filter_mesh_using_cylinder_base_removal`] | [`TriangleMesh::remove_base`] |
 //! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
+//! | meshes | [`reconstruct_mesh_using_poisson`] | [`PointCloud::poisson_surface`] with [`PoissonSurface`] |
 //! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
 //! | files | (meshes) | [`io::load_mesh`], [`io::save_mesh`], [`io::read_mesh`], [`io::write_mesh`], [`io::parse_mesh`] |

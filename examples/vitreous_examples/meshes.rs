@@ -1,9 +1,9 @@
 //! The mesh entries: the primitives build the SDK docs' shape (the input
 //! cloud is not read) and log its size, area and volume, `--output` saving
-//! the mesh's vertices with their normals; the convex-hull entries work on
-//! the input cloud.
+//! the mesh's vertices with their normals; the convex-hull and Poisson
+//! entries work on the input cloud.
 
-use vitreous::{IDENTITY, PointCloud, Result, TriangleMesh};
+use vitreous::{IDENTITY, NormalEstimation, PointCloud, Result, TriangleMesh};
 
 use crate::{CANS, Entry, cloud_only, cloud_with_message};
 
@@ -66,6 +66,29 @@ pub const ENTRIES: &[Entry] = &[
         name: "reconstruct_mesh_using_convex_hull",
         sample: CANS,
         run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),
+    },
+    Entry {
+        name: "reconstruct_mesh_using_poisson",
+        sample: CANS,
+        run: |cloud| {
+            // The scan has no normals: estimated from 30 neighbours each,
+            // facing the camera at the origin, which is outward for what
+            // it saw.
+            let oriented = cloud.estimate_normals(&NormalEstimation::new())?;
+            let surface = vitreous::reconstruct_mesh_using_poisson(&oriented, 8, 0, 1.05)?;
+            let message = format!(
+                "{} vertices, {} triangles, area {:.6e}, watertight {} (trimmed where the scan saw nothing)",
+                surface.len(),
+                surface.triangle_count(),
+                surface.surface_area(),
+                surface.is_watertight()
+            );
+            let normals = surface.vertex_normals().map(<[_]>::to_vec);
+            Ok(cloud_with_message(
+                message,
+                PointCloud::from_parts(surface.vertices().to_vec(), normals, None)?,
+            ))
+        },
     },
     Entry {
         name: "filter_point_cloud_using_mesh_convex_hull",

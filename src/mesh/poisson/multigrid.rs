@@ -23,8 +23,9 @@ const SMOOTHING_SWEEPS: usize = 2;
 const COARSEST_SWEEPS: usize = 60;
 
 /// The solve stops once the residual is this small relative to the
-/// right-hand side, about what f32 arithmetic resolves.
-const TOLERANCE: f64 = 1e-5;
+/// right-hand side: solving on to 1e-5 moves no vertex of the test
+/// spheres and tori by more than a fiftieth of a cell.
+const TOLERANCE: f64 = 1e-3;
 
 /// And after this many conjugate-gradient steps in any case (eight to ten
 /// reach the tolerance on scans).
@@ -34,6 +35,7 @@ const MAX_ITERATIONS: usize = 30;
 struct Level {
     side: usize,
     laplacian: f32,
+    /// The damping over each node's diagonal entry.
     diagonal: Vec<f32>,
     screening: Screening,
     x: Vec<f32>,
@@ -48,6 +50,7 @@ impl Level {
         let screening = Screening::assemble(samples, shift, side, point_weight);
         let mut diagonal = vec![6.0 * laplacian; len];
         screening.add_diagonal(&mut diagonal);
+        diagonal.iter_mut().for_each(|d| *d = DAMPING / *d);
         Level {
             side,
             laplacian,
@@ -73,8 +76,8 @@ impl Level {
         let plane = side * side;
         let laplacian = self.laplacian;
         parallel::map_units_mut(out, plane, |k, slab| {
-            slab.fill(0.0);
             if k == 0 || k == side - 1 {
+                slab.fill(0.0);
                 return;
             }
             for j in 1..side - 1 {
@@ -106,21 +109,32 @@ impl Level {
         parallel::map_chunks_mut(&mut self.x, |chunk, values| {
             let start = chunk * parallel::CHUNK_LEN;
             for (offset, value) in values.iter_mut().enumerate() {
-                *value += DAMPING * scratch[start + offset] / diagonal[start + offset];
+                *value += scratch[start + offset] * diagonal[start + offset];
             }
         });
     }
 }
 
-/// `Σ a b` in f64, summed per chunk in order.
+/// `Σ a b` in f64: eight running sums per chunk (so the additions
+/// vectorise), added in order, then the chunks' sums in order.
 fn dot(a: &[f32], b: &[f32]) -> f64 {
     parallel::map_chunks(a, |chunk, values| {
         let start = chunk * parallel::CHUNK_LEN;
-        values
+        let others = &b[start..start + values.len()];
+        let mut lanes = [0.0f64; 8];
+        let (whole, rest) = (values.chunks_exact(8), others.chunks_exact(8));
+        let (tail, other_tail) = (whole.remainder(), rest.remainder());
+        for (x, y) in whole.zip(rest) {
+            for lane in 0..8 {
+                lanes[lane] += f64::from(x[lane]) * f64::from(y[lane]);
+            }
+        }
+        let tail_sum: f64 = tail
             .iter()
-            .zip(&b[start..start + values.len()])
+            .zip(other_tail)
             .map(|(x, y)| f64::from(*x) * f64::from(*y))
-            .sum::<f64>()
+            .sum();
+        lanes.iter().sum::<f64>() + tail_sum
     })
     .iter()
     .sum()
@@ -193,7 +207,7 @@ fn restrict(fine: &[f32], fine_side: usize, coarse: &mut [f32], coarse_side: usi
 fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: usize) {
     let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
     let parents = |i: usize| -> [(usize, f32); 2] {
-        if i % 2 == 0 {
+        if i.is_multiple_of(2) {
             [(i / 2, 1.0), (i / 2, 0.0)]
         } else {
             [(i / 2, 0.5), (i / 2 + 1, 0.5)]
@@ -216,7 +230,7 @@ fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: 
             }
             let out = &mut slab[j * fine_side..(j + 1) * fine_side];
             for (i, value) in out.iter_mut().enumerate() {
-                *value += if i % 2 == 0 {
+                *value += if i.is_multiple_of(2) {
                     row[i / 2]
                 } else {
                     0.5 * (row[i / 2] + row[i / 2 + 1])

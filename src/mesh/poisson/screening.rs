@@ -19,10 +19,13 @@ struct Block {
     matrix: [f32; BLOCK_LEN],
 }
 
-/// The screening blocks of one level.
+/// The screening blocks of one level, in cell order.
 pub(super) struct Screening {
     blocks: Vec<Block>,
+    /// Where each slab of cells (constant z) starts in `blocks`, and the end.
+    slab_starts: Vec<usize>,
     corners: [usize; 8],
+    plane: usize,
 }
 
 impl Screening {
@@ -80,7 +83,16 @@ impl Screening {
                 });
             }
         }
-        Screening { blocks, corners }
+        let plane = side * side;
+        let slab_starts = (0..side)
+            .map(|k| blocks.partition_point(|b| b.base < k * plane))
+            .collect();
+        Screening {
+            blocks,
+            slab_starts,
+            corners,
+            plane,
+        }
     }
 
     /// Adds each node's diagonal entry to `diagonal`.
@@ -92,23 +104,35 @@ impl Screening {
         }
     }
 
-    /// `out -= S x`. Serial in cell order, so the same bytes on any thread
-    /// count; the blocks are a thin shell of the grid.
+    /// `out -= S x`. The blocks of a slab of cells write two slabs of
+    /// nodes, so the even slabs run in parallel, then the odd ones: every
+    /// node adds its blocks' terms in the same order on any thread count.
     pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32]) {
-        for block in &self.blocks {
-            let values = self.corners.map(|offset| x[block.base + offset]);
-            for row in 0..8 {
-                let mut sum = 0.0;
-                for (column, value) in values.iter().enumerate() {
-                    let entry = if row <= column {
-                        packed(row, column)
-                    } else {
-                        packed(column, row)
-                    };
-                    sum += block.matrix[entry] * value;
+        let pair = 2 * self.plane;
+        for parity in 0..2 {
+            let offset = parity * self.plane;
+            parallel::map_units_mut(&mut out[offset..], pair, |unit, part| {
+                let k = 2 * unit + parity;
+                if k + 1 >= self.slab_starts.len() {
+                    return;
                 }
-                out[block.base + self.corners[row]] -= sum;
-            }
+                let origin = k * self.plane;
+                for block in &self.blocks[self.slab_starts[k]..self.slab_starts[k + 1]] {
+                    let values = self.corners.map(|corner| x[block.base + corner]);
+                    for row in 0..8 {
+                        let mut sum = 0.0;
+                        for (column, value) in values.iter().enumerate() {
+                            let entry = if row <= column {
+                                packed(row, column)
+                            } else {
+                                packed(column, row)
+                            };
+                            sum += block.matrix[entry] * value;
+                        }
+                        part[block.base + self.corners[row] - origin] -= sum;
+                    }
+                }
+            });
         }
     }
 }

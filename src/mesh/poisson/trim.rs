@@ -3,6 +3,7 @@
 //! the triangles that use them.
 
 use super::domain::{Domain, Samples, density_counts, density_cube};
+use crate::kernel::parallel;
 use crate::mesh::TriangleMesh;
 
 /// Density is counted in cubes of this many cells a side: a vertex's is the
@@ -18,30 +19,26 @@ pub(super) fn trimmed(surface: TriangleMesh, domain: &Domain, samples: &Samples,
     }
     let counts = density_counts(&samples.points, TRIM_CELLS);
     let cubes = (domain.cells / TRIM_CELLS) as i64;
-    let densities: Vec<u32> = surface
-        .vertices
-        .iter()
-        .map(|vertex| {
-            let grid = [0, 1, 2].map(|axis| (f64::from(vertex[axis]) - domain.origin[axis]) / domain.cell);
-            let cube = grid.map(|c| (c.max(0.0) as usize / TRIM_CELLS) as i64);
-            let mut density = 0;
-            for dz in -1..=1 {
-                for dy in -1..=1 {
-                    for dx in -1..=1 {
-                        let near = [cube[0] + dx, cube[1] + dy, cube[2] + dz];
-                        if near.iter().all(|c| (0..cubes).contains(c)) {
-                            let centre = near.map(|c| (c as usize * TRIM_CELLS) as f64);
-                            density += counts
-                                .get(&density_cube(&centre, TRIM_CELLS))
-                                .copied()
-                                .unwrap_or(0);
-                        }
+    let densities: Vec<u32> = parallel::map_collect(&surface.vertices, |vertex| {
+        let grid = [0, 1, 2].map(|axis| (f64::from(vertex[axis]) - domain.origin[axis]) / domain.cell);
+        let cube = grid.map(|c| (c.max(0.0) as usize / TRIM_CELLS) as i64);
+        let mut density = 0;
+        for dz in -1..=1 {
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let near = [cube[0] + dx, cube[1] + dy, cube[2] + dz];
+                    if near.iter().all(|c| (0..cubes).contains(c)) {
+                        let centre = near.map(|c| (c as usize * TRIM_CELLS) as f64);
+                        density += counts
+                            .get(&density_cube(&centre, TRIM_CELLS))
+                            .copied()
+                            .unwrap_or(0);
                     }
                 }
             }
-            density
-        })
-        .collect();
+        }
+        density
+    });
     let mut sorted = densities.clone();
     let middle = sorted.len() / 2;
     let median = f64::from(*sorted.select_nth_unstable(middle).1);
