@@ -183,7 +183,7 @@ pub fn reconstruct_mesh_using_convex_hull(
 
 /// The density trimming of [`reconstruct_mesh_using_poisson`], which the
 /// SDK applies without saying how much: vertices with under a tenth of the
-/// median vertex's sample density go (see [`PoissonSurface::density_trim`]).
+/// median sample's density go (see [`PoissonSurface::density_trim`]).
 pub const SDK_POISSON_DENSITY_TRIM: f64 = 0.1;
 
 /// The SDK's `reconstruct_mesh_using_poisson`: [`PointCloud::poisson_surface`]

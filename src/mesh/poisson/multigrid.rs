@@ -35,7 +35,8 @@ const MAX_ITERATIONS: usize = 30;
 struct Level {
     side: usize,
     laplacian: f32,
-    /// The damping over each node's diagonal entry.
+    /// The damping over each node's smoothing diagonal: the Laplacian's
+    /// diagonal entry plus the screening's row sum.
     diagonal: Vec<f32>,
     screening: Screening,
     x: Vec<f32>,
@@ -49,7 +50,7 @@ impl Level {
         let laplacian = 1.0 / (1u32 << (2 * shift)) as f32;
         let screening = Screening::assemble(samples, shift, side, point_weight);
         let mut diagonal = vec![6.0 * laplacian; len];
-        screening.add_diagonal(&mut diagonal);
+        screening.add_row_sums(&mut diagonal);
         diagonal.iter_mut().for_each(|d| *d = DAMPING / *d);
         Level {
             side,

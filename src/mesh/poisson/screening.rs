@@ -95,11 +95,23 @@ impl Screening {
         }
     }
 
-    /// Adds each node's diagonal entry to `diagonal`.
-    pub(super) fn add_diagonal(&self, diagonal: &mut [f32]) {
+    /// Adds each node's row sum (its entries are all `>= 0`) to
+    /// `diagonal`: the l1 smoother's diagonal. With the diagonal entry alone
+    /// Jacobi diverges where the samples are dense, since a sample's block
+    /// has rank one and an eigenvalue up to eight times its diagonal.
+    pub(super) fn add_row_sums(&self, diagonal: &mut [f32]) {
         for block in &self.blocks {
-            for (corner, offset) in self.corners.iter().enumerate() {
-                diagonal[block.base + offset] += block.matrix[packed(corner, corner)];
+            for (row, offset) in self.corners.iter().enumerate() {
+                let sum: f32 = (0..8)
+                    .map(|column| {
+                        block.matrix[if row <= column {
+                            packed(row, column)
+                        } else {
+                            packed(column, row)
+                        }]
+                    })
+                    .sum();
+                diagonal[block.base + offset] += sum;
             }
         }
     }

@@ -11,16 +11,17 @@ use crate::mesh::TriangleMesh;
 /// to six cells.
 const TRIM_CELLS: usize = 2;
 
-/// `surface` without the vertices whose density is below `ratio` times the median
-/// vertex's, nor the triangles using them; unchanged when `ratio` is 0.
+/// `surface` without the vertices whose density is below `ratio` times the
+/// median sample's, nor the triangles using them; unchanged when `ratio` is
+/// 0. The samples set the scale, not the vertices: where the solve invents
+/// more surface than the scan holds, most vertices are far from samples.
 pub(super) fn trimmed(surface: TriangleMesh, domain: &Domain, samples: &Samples, ratio: f64) -> TriangleMesh {
     if ratio == 0.0 || surface.vertices.is_empty() {
         return surface;
     }
     let counts = density_counts(&samples.points, TRIM_CELLS);
     let cubes = (domain.cells / TRIM_CELLS) as i64;
-    let densities: Vec<u32> = parallel::map_collect(&surface.vertices, |vertex| {
-        let grid = [0, 1, 2].map(|axis| (f64::from(vertex[axis]) - domain.origin[axis]) / domain.cell);
+    let density = |grid: [f64; 3]| -> u32 {
         let cube = grid.map(|c| (c.max(0.0) as usize / TRIM_CELLS) as i64);
         let mut density = 0;
         for dz in -1..=1 {
@@ -38,14 +39,14 @@ pub(super) fn trimmed(surface: TriangleMesh, domain: &Domain, samples: &Samples,
             }
         }
         density
+    };
+    let mut sample_densities = parallel::map_collect(&samples.points, |point| density(*point));
+    let middle = sample_densities.len() / 2;
+    let median = f64::from(*sample_densities.select_nth_unstable(middle).1);
+    let kept: Vec<bool> = parallel::map_collect(&surface.vertices, |vertex| {
+        let grid = [0, 1, 2].map(|axis| (f64::from(vertex[axis]) - domain.origin[axis]) / domain.cell);
+        f64::from(density(grid)) >= ratio * median
     });
-    let mut sorted = densities.clone();
-    let middle = sorted.len() / 2;
-    let median = f64::from(*sorted.select_nth_unstable(middle).1);
-    let kept: Vec<bool> = densities
-        .iter()
-        .map(|&d| f64::from(d) >= ratio * median)
-        .collect();
     let mut renumbered = vec![u32::MAX; kept.len()];
     let mut vertices = Vec::new();
     for (index, vertex) in surface.vertices.iter().enumerate() {
