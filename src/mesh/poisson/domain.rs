@@ -113,16 +113,13 @@ impl Domain {
 
 /// The cube of `cells` cells a side holding a point in grid units, packed
 /// in one key.
-pub(super) fn density_cube(point: &[f64; 3], cells: usize) -> u64 {
+fn density_cube(point: &[f64; 3], cells: usize) -> u64 {
     let [x, y, z] = point.map(|c| (c as usize / cells) as u64);
     (z << 42) | (y << 21) | x
 }
 
 /// The number of samples in each cube of `cells` cells a side.
-pub(super) fn density_counts(
-    points: &[[f64; 3]],
-    cells: usize,
-) -> HashMap<u64, u32, foldhash::fast::FixedState> {
+fn density_counts(points: &[[f64; 3]], cells: usize) -> HashMap<u64, u32, foldhash::fast::FixedState> {
     let mut counts = HashMap::with_hasher(table_hasher());
     for point in points {
         *counts.entry(density_cube(point, cells)).or_insert(0) += 1;

@@ -221,8 +221,9 @@ impl PointCloud {
         let samples = domain.samples(self.positions(), normals);
         let indicator = multigrid::solve(&domain, &samples, params.point_weight);
         let level = samples.mean_value(&indicator);
-        let surface = tetrahedra::extract(&domain, &indicator, level);
-        let mut mesh = trim::trimmed(surface, &domain, &samples, params.density_trim);
+        let surface = tetrahedra::extract(&indicator, level);
+        let surface = trim::trimmed(surface, domain.cells, &samples, params.density_trim);
+        let mut mesh = tetrahedra::settled(surface, &domain, &indicator, level);
         mesh.compute_vertex_normals();
         Ok(mesh)
     }

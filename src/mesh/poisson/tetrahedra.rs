@@ -7,12 +7,10 @@
 //! inside the grid, and every triangle faces from the high side (inside)
 //! to the low.
 
-use hashbrown::HashMap;
 use nalgebra::Vector3;
 
 use super::domain::{Domain, Grid};
 use crate::kernel::parallel;
-use crate::kernel::shards::table_hasher;
 use crate::mesh::TriangleMesh;
 
 /// The six tetrahedra of a cell, as corners (bits x, y, z): each a path
@@ -30,49 +28,70 @@ const TETRAHEDRA: [[usize; 4]; 6] = [
 /// of the step to its upper node.
 type EdgeKey = u64;
 
-/// The surface of `grid - level` at zero, in the cloud's units.
-pub(super) fn extract(domain: &Domain, grid: &Grid, level: f64) -> TriangleMesh {
+/// A level set in grid units, its vertices where the linear interpolation
+/// along their tetrahedron edges crosses the level.
+pub(super) struct Surface {
+    pub(super) points: Vec<[f64; 3]>,
+    pub(super) triangles: Vec<[u32; 3]>,
+}
+
+/// The surface of `grid - level` at zero.
+pub(super) fn extract(grid: &Grid, level: f64) -> Surface {
     let side = grid.side;
     let plane = side * side;
     let offsets: [usize; 8] =
         std::array::from_fn(|corner| (corner & 1) + (corner >> 1 & 1) * side + (corner >> 2) * plane);
+    let inside: Vec<bool> = parallel::map_collect(&grid.values, |value| f64::from(*value) > level);
     let slabs: Vec<usize> = (0..side - 1).collect();
     let pieces = parallel::map_collect(&slabs, |&k| {
         let mut triangles: Vec<[EdgeKey; 3]> = Vec::new();
         for j in 0..side - 1 {
+            // Most rows of cells lie wholly inside or outside: their four
+            // rows of nodes agree.
+            let row = k * plane + j * side;
+            let rows =
+                [row, row + side, row + plane, row + plane + side].map(|start| &inside[start..start + side]);
+            let first = rows[0][0];
+            if rows.iter().all(|nodes| nodes.iter().all(|&b| b == first)) {
+                continue;
+            }
             for i in 0..side - 1 {
-                let base = k * plane + j * side + i;
-                let values = offsets.map(|offset| f64::from(grid.values[base + offset]) - level);
-                let inside = values.map(|v| v > 0.0);
-                if inside.iter().all(|&b| b) || inside.iter().all(|&b| !b) {
+                let base = row + i;
+                let corners = offsets.map(|offset| inside[base + offset]);
+                if corners.iter().all(|&b| b == corners[0]) {
                     continue;
                 }
+                let values = offsets.map(|offset| f64::from(grid.values[base + offset]) - level);
                 for tetrahedron in TETRAHEDRA {
-                    cut(tetrahedron, &values, &inside, base, &offsets, &mut triangles);
+                    cut(tetrahedron, &values, &corners, base, &offsets, &mut triangles);
                 }
             }
         }
         triangles
     });
-    let mut indices: HashMap<EdgeKey, u32, _> = HashMap::with_hasher(table_hasher());
-    let mut vertices = Vec::new();
-    let mut triangles = Vec::with_capacity(pieces.iter().map(Vec::len).sum());
-    for piece in &pieces {
-        for keys in piece {
-            triangles.push(keys.map(|key| {
-                *indices.entry(key).or_insert_with(|| {
-                    vertices.push(edge_point(grid, key, level));
-                    (vertices.len() - 1) as u32
-                })
-            }));
-        }
-    }
-    let vertices = parallel::map_collect(&vertices, |point| {
+    // The vertices in key order (so in node order, whatever the thread
+    // count: equal keys are equal items, so the sorted order is unique),
+    // each triangle's keys found among them by bisection.
+    let keyed: Vec<[EdgeKey; 3]> = pieces.concat();
+    let mut keys: Vec<EdgeKey> = keyed.iter().flatten().copied().collect();
+    parallel::sort_unstable_by_key(&mut keys, |&key| key);
+    keys.dedup();
+    let triangles = parallel::map_collect(&keyed, |corners| {
+        corners.map(|key| keys.partition_point(|&k| k < key) as u32)
+    });
+    let points = parallel::map_collect(&keys, |&key| edge_point(grid, key, level));
+    Surface { points, triangles }
+}
+
+/// The surface as a mesh in the cloud's units, each vertex first moved
+/// onto the trilinear level set ([`onto_level`]).
+pub(super) fn settled(surface: Surface, domain: &Domain, grid: &Grid, level: f64) -> TriangleMesh {
+    let vertices = parallel::map_collect(&surface.points, |point| {
         domain.position(onto_level(grid, *point, level))
     });
     TriangleMesh {
         vertices,
-        triangles,
+        triangles: surface.triangles,
         vertex_normals: None,
         vertex_colors: None,
     }
