@@ -18,7 +18,7 @@ use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 
 /// The deepest grid [`PointCloud::poisson_surface`] builds: 2^8 cells a
-/// side, about 17 million nodes and 300 MB of working memory. Each level
+/// side, about 17 million nodes and 600 MB of working memory. Each level
 /// deeper multiplies both by eight.
 pub const MAX_POISSON_DEPTH: u32 = 8;
 
@@ -183,12 +183,14 @@ impl PointCloud {
     /// fits the normals (splatted with the quadratic B-spline, each sample
     /// weighted by the area it stands for) while the trilinear χ at the
     /// samples is pulled to its level with weight `point_weight`, solved in
-    /// f32 by multigrid V-cycles to a relative residual of 1e-5; then the
-    /// level set of χ at the samples' weighted mean, by marching
-    /// tetrahedra (six per cell, so the surface is watertight and has no
-    /// ambiguous cases), oriented outward, with area-weighted vertex
-    /// normals; then [`PoissonSurface::density_trim`]. The same input
-    /// gives the same bytes on any number of threads.
+    /// f32 by conjugate gradients preconditioned with a multigrid V-cycle,
+    /// to a relative residual of 1e-3; then the level set of χ at the
+    /// samples' weighted mean, by marching tetrahedra (six per cell, so the
+    /// surface is watertight and has no ambiguous cases), trimmed as
+    /// [`PoissonSurface::density_trim`] says, each vertex moved by Newton
+    /// steps onto the level set of the trilinear χ of its cell, oriented
+    /// outward, with area-weighted vertex normals. The same input gives the
+    /// same bytes on any number of threads.
     ///
     /// The normals must point out of the solid; their length is ignored.
     ///

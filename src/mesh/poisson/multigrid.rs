@@ -1,12 +1,12 @@
 //! The indicator function: `(GᵀG + S) χ = Gᵀ V` on the finest grid, with
 //! `GᵀG` the 7-point Laplacian, `S` the screening and χ held at zero on the
-//! cube's faces, solved by multigrid V-cycles. Coarser levels halve the
-//! cells a side down to four; their operators are the Laplacian rescaled
-//! to the finest grid's units plus the screening restricted to them.
-//! Weighted Jacobi smoothing, full-weighting restriction and trilinear
-//! prolongation: every node's update reads only the previous sweep, so
-//! each sweep is parallel over slabs and the same bytes on any thread
-//! count.
+//! cube's faces, solved by conjugate gradients preconditioned with one
+//! multigrid V-cycle. Coarser levels halve the cells a side down to four;
+//! their operators are the Laplacian rescaled to the finest grid's units
+//! plus the screening restricted to them. Weighted (l1) Jacobi smoothing,
+//! full-weighting restriction and trilinear prolongation: every node's
+//! update reads only the previous sweep, so each sweep is parallel over
+//! slabs and the same bytes on any thread count.
 
 use super::domain::{Domain, Grid, Samples};
 use super::field;
