@@ -4,7 +4,8 @@
 //! hull of a posed sphere mesh beside a plain serial loop over the hull's
 //! face planes; screened Poisson reconstruction at depth 8 from 100k
 //! oriented samples of a sphere, a torus and an open cap (trimmed), beside
-//! the unscreened solve of 2006 on the same grid.
+//! the unscreened solve of 2006 on the same grid; 100 antipodal grasps on
+//! a can of 8,000 triangles, with contact patches and without.
 //!
 //! `cargo bench --bench meshes`
 
@@ -15,7 +16,8 @@ use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vitreous::{
-    AffineTransform, IDENTITY, MeshSampling, MeshSamplingMethod, PointCloud, PoissonSurface, TriangleMesh,
+    AffineTransform, AntipodalSampling, IDENTITY, MeshSampling, MeshSamplingMethod, PointCloud,
+    PoissonSurface, TriangleMesh,
 };
 
 /// Uniform points the plain way: running sums of the areas, one serial
@@ -157,5 +159,23 @@ fn poisson(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, meshes, poisson);
+fn grasps(c: &mut Criterion) {
+    let can = TriangleMesh::cylinder(0.015, 0.1, 200, 20, true).unwrap();
+    let pose = AffineTransform::identity();
+    let mut group = c.benchmark_group("mesh_grasps");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(100));
+    let plain = AntipodalSampling::new(100).max_sample_retries(10_000);
+    group.bench_function(BenchmarkId::new("antipodal", "can 8k triangles"), |b| {
+        b.iter(|| can.antipodal_grasps(&pose, black_box(&plain)).unwrap())
+    });
+    let patched = plain.clone().normal_patch_size(0.005);
+    group.bench_function(
+        BenchmarkId::new("antipodal, 5 mm patches", "can 8k triangles"),
+        |b| b.iter(|| can.antipodal_grasps(&pose, black_box(&patched)).unwrap()),
+    );
+    group.finish();
+}
+
+criterion_group!(benches, meshes, poisson, grasps);
 criterion_main!(benches);

@@ -69,6 +69,7 @@
 //! | meshes | [`convert_mesh_to_point_cloud`] | [`TriangleMesh::sample_points`] with [`MeshSampling`] and [`MeshSamplingMethod`] |
 //! | meshes | [`filter_mesh_using_cylinder_base_removal`] | [`TriangleMesh::remove_base`] |
 //! | meshes | [`reconstruct_mesh_using_convex_hull`] | [`PointCloud::convex_hull`], then [`ConvexHull::to_mesh`] |
+//! | meshes | [`generate_grasps_using_antipodal_sampler`] | [`TriangleMesh::antipodal_grasps`] with [`AntipodalSampling`], giving [`Grasp`]s |
 //! | meshes | [`reconstruct_mesh_using_poisson`] | [`PointCloud::poisson_surface`] with [`PoissonSurface`] |
 //! | meshes | [`filter_point_cloud_using_mesh_convex_hull`] | [`TriangleMesh::convex_hull`], then [`PointCloud::filter_by_hulls`], [`PointCloud::hull_indices`] |
 //! | files | `io.load_point_cloud`: [`io::load_point_cloud`], [`io::load_point_cloud_with_options`] | [`io::read_point_cloud`] (any `Read`), [`io::parse_point_cloud`] (bytes), with [`io::LoadOptions`] |
@@ -177,6 +178,7 @@ pub use features::fpfh::Fpfh;
 pub use features::matching::{DescribedPoints, FeatureMatching};
 pub use hull::ConvexHull;
 pub use mesh::TriangleMesh;
+pub use mesh::grasp::{AntipodalSampling, Grasp};
 pub use mesh::poisson::{MAX_POISSON_DEPTH, PoissonSurface};
 pub use mesh::sampling::{MeshSampling, MeshSamplingMethod};
 pub use neighbors::index::NeighborIndex;
@@ -195,7 +197,7 @@ pub use registration::teaser::{
     CorrespondenceFit, MAX_TEASER_CORRESPONDENCES, TeaserPlusPlus, TeaserRegistration,
 };
 pub use sdk::{
-    IDENTITY, PASS_THROUGH_SDK_DEFAULTS, SDK_POISSON_DENSITY_TRIM, add_point_clouds,
+    AntipodalGrasps, IDENTITY, PASS_THROUGH_SDK_DEFAULTS, SDK_POISSON_DENSITY_TRIM, add_point_clouds,
     apply_transform_to_point_cloud, calculate_axis_aligned_bounding_box, calculate_oriented_bounding_box,
     calculate_plane_normal, calculate_point_cloud_centroid, cluster_point_cloud_based_on_density_jump,
     cluster_point_cloud_using_dbscan, convert_depth_image_to_point_cloud, convert_mesh_to_point_cloud,
@@ -208,7 +210,8 @@ pub use sdk::{
     filter_point_cloud_using_plane_proximity, filter_point_cloud_using_plane_splitting,
     filter_point_cloud_using_radius_outlier_removal, filter_point_cloud_using_statistical_outlier_removal,
     filter_point_cloud_using_uniform_downsampling, filter_point_cloud_using_viewpoint_visibility,
-    filter_point_cloud_using_voxel_downsampling, match_features_using_kdtree, project_point_cloud_to_plane,
+    filter_point_cloud_using_voxel_downsampling, generate_grasps_using_antipodal_sampler,
+    match_features_using_kdtree, project_point_cloud_to_plane,
     project_point_cloud_to_plane_defined_by_point_normal, reconstruct_mesh_using_convex_hull,
     reconstruct_mesh_using_poisson, register_point_clouds_using_centroid_translation,
     register_point_clouds_using_cuboid_translation_sampler_icp,

@@ -125,6 +125,13 @@ fn an_open_scan_keeps_its_invented_lid_unless_trimmed() {
     let trimmed = cap.poisson_surface(&params.density_trim(0.1)).unwrap();
     assert_eq!(far_from_samples(&trimmed), 0);
     assert!(trimmed.len() < closed.len());
+    let mut used = vec![false; trimmed.len()];
+    trimmed
+        .triangles()
+        .iter()
+        .flatten()
+        .for_each(|&v| used[v as usize] = true);
+    assert!(used.iter().all(|&u| u), "no vertex is left without a triangle");
     assert_eq!(
         trimmed,
         vitreous::reconstruct_mesh_using_poisson(&cap, 6, 0, 1.05).unwrap(),

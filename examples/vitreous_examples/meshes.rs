@@ -68,6 +68,31 @@ pub const ENTRIES: &[Entry] = &[
         run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),
     },
     Entry {
+        name: "generate_grasps_using_antipodal_sampler",
+        sample: CANS,
+        run: |_| {
+            // A can of 3 cm diameter standing upright, grasped from above
+            // (the default approach) by a gripper opening to 4 cm.
+            let can = vitreous::create_cylinder_mesh(0.015, 0.1, 40, 4, true, 1e-6, IDENTITY, true)?;
+            let (poses, scores, candidates) = vitreous::generate_grasps_using_antipodal_sampler(
+                &can, 20, IDENTITY, -0.95, 0.04, 0.005, 1_000, None, None, 20.0, 1.0, 0.0, None, 0.0, 180.0,
+            )?;
+            let message = format!(
+                "{} grasps, costs {:.4} to {:.4}, first TCP at {:?}",
+                poses.len(),
+                scores.first().copied().unwrap_or(0.0),
+                scores.last().copied().unwrap_or(0.0),
+                poses.first().map(|pose| [pose[0][3], pose[1][3], pose[2][3]])
+            );
+            let contacts = candidates
+                .iter()
+                .flat_map(|c| [c[0], c[1]])
+                .map(|p| p.map(|v| v as f32).into())
+                .collect();
+            Ok(cloud_with_message(message, PointCloud::new(contacts)))
+        },
+    },
+    Entry {
         name: "reconstruct_mesh_using_poisson",
         sample: CANS,
         run: |cloud| {

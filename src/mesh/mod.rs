@@ -3,6 +3,7 @@
 //! [`PointCloud`](crate::PointCloud) is.
 
 mod base;
+pub(crate) mod grasp;
 mod hull;
 mod measures;
 mod merge;

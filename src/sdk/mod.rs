@@ -7,6 +7,7 @@ mod camera;
 mod features;
 mod geometry;
 mod global_registration;
+mod grasp;
 mod mesh;
 mod neighborhoods;
 mod oriented;
@@ -28,6 +29,7 @@ pub use geometry::{
 pub use global_registration::{
     register_point_clouds_using_fast_global_registration, register_point_clouds_using_teaserplusplus,
 };
+pub use grasp::{AntipodalGrasps, generate_grasps_using_antipodal_sampler};
 pub use mesh::{
     IDENTITY, SDK_POISSON_DENSITY_TRIM, convert_mesh_to_point_cloud, create_cylinder_mesh, create_plane_mesh,
     create_sphere_mesh, create_torus_mesh, filter_mesh_using_cylinder_base_removal,

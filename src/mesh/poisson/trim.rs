@@ -35,21 +35,28 @@ pub(super) fn trimmed(surface: Surface, cells: usize, samples: &Samples, ratio: 
     let mut sample_densities = parallel::map_collect(&samples.points, |point| density(*point));
     let middle = sample_densities.len() / 2;
     let median = f64::from(*sample_densities.select_nth_unstable(middle).1);
-    let kept: Vec<bool> = parallel::map_collect(&surface.points, |point| {
+    let dense: Vec<bool> = parallel::map_collect(&surface.points, |point| {
         f64::from(density(*point)) >= ratio * median
     });
-    let mut renumbered = vec![u32::MAX; kept.len()];
+    let triangles: Vec<[u32; 3]> = surface
+        .triangles
+        .into_iter()
+        .filter(|triangle| triangle.iter().all(|&v| dense[v as usize]))
+        .collect();
+    // Only the vertices a kept triangle uses: a dense vertex whose
+    // triangles all lost a corner would be left on its own.
+    let mut used = vec![false; dense.len()];
+    triangles.iter().flatten().for_each(|&v| used[v as usize] = true);
+    let mut renumbered = vec![u32::MAX; used.len()];
     let mut points = Vec::new();
     for (index, point) in surface.points.iter().enumerate() {
-        if kept[index] {
+        if used[index] {
             renumbered[index] = points.len() as u32;
             points.push(*point);
         }
     }
-    let triangles = surface
-        .triangles
+    let triangles = triangles
         .iter()
-        .filter(|triangle| triangle.iter().all(|&v| kept[v as usize]))
         .map(|triangle| triangle.map(|v| renumbered[v as usize]))
         .collect();
     Surface { points, triangles }
