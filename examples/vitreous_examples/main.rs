@@ -20,7 +20,7 @@ mod neighborhoods;
 mod plane;
 mod registration;
 
-use vitreous::{PointCloud, Result};
+use vitreous::{PointCloud, Result, TriangleMesh};
 
 /// What an entry produced: the result cloud, the plane it used or found,
 /// and a line to log.
@@ -34,6 +34,19 @@ struct Outcome {
         allow(dead_code, reason = "only the render feature's pictures read it")
     )]
     normal_lines: bool,
+    /// A mesh result, drawn as shaded triangles by `--render`.
+    #[cfg_attr(
+        not(feature = "render"),
+        allow(dead_code, reason = "only the render feature's pictures read it")
+    )]
+    mesh: Option<TriangleMesh>,
+    /// Whether the result depends on the input: when not (a primitive),
+    /// `--render` sets the mesh's vertices beside it instead.
+    #[cfg_attr(
+        not(feature = "render"),
+        allow(dead_code, reason = "only the render feature's pictures read it")
+    )]
+    from_input: bool,
 }
 
 /// One runnable entry: its name, the sample file it loads, and the skill call.
@@ -58,7 +71,22 @@ fn cloud_with_message(message: String, cloud: PointCloud) -> Outcome {
         cloud: Some(cloud),
         plane: None,
         normal_lines: false,
+        mesh: None,
+        from_input: true,
     }
+}
+
+/// An outcome of a mesh made from the input (`from_input`) or not, logged
+/// as `message`: its vertices (with their normals) are the result cloud,
+/// its triangles what `--render` draws.
+fn mesh_with_message(message: String, mesh: TriangleMesh, from_input: bool) -> Result<Outcome> {
+    let normals = mesh.vertex_normals().map(<[_]>::to_vec);
+    let cloud = PointCloud::from_parts(mesh.vertices().to_vec(), normals, None)?;
+    Ok(Outcome {
+        mesh: Some(mesh),
+        from_input,
+        ..cloud_with_message(message, cloud)
+    })
 }
 
 /// An outcome of a cloud with normals, drawn as lines by `--render`.
@@ -76,6 +104,8 @@ fn message_only(message: String) -> Outcome {
         cloud: None,
         plane: None,
         normal_lines: false,
+        mesh: None,
+        from_input: true,
     }
 }
 
@@ -85,6 +115,8 @@ fn cloud_outcome(cloud: PointCloud, plane: [f64; 4], what: &str) -> Outcome {
         cloud: Some(cloud),
         plane: Some(plane),
         normal_lines: false,
+        mesh: None,
+        from_input: true,
     }
 }
 
@@ -249,14 +281,22 @@ fn render(input: &PointCloud, outcome: &Outcome, name: &str, path: &Path) -> Res
         .plane
         .map(vitreous::Plane::from_coefficients)
         .transpose()?;
-    let before = View::new("Input", input);
-    let before = plane.map_or(before, |plane| before.with_plane(plane));
     let result = outcome.cloud.as_ref().unwrap_or(input);
+    let before = if outcome.from_input {
+        View::new("Input", input)
+    } else {
+        View::new("Vertices", result)
+    };
+    let before = plane.map_or(before, |plane| before.with_plane(plane));
     let after = View::new(name, result);
     let after = if outcome.normal_lines {
         after.with_normal_lines()
     } else {
         after
+    };
+    let after = match &outcome.mesh {
+        Some(mesh) => after.with_mesh(mesh),
+        None => after,
     };
     let picture = render_before_after(&before, &after, 1600, 800);
     let io_error = |source| vitreous::Error::Io {

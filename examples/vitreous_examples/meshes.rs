@@ -1,36 +1,48 @@
 //! The mesh entries: the primitives build the SDK docs' shape (the input
 //! cloud is not read) and log its size, area and volume, `--output` saving
-//! the mesh's vertices with their normals; the convex-hull and Poisson
+//! the mesh's vertices with their normals and `--render` drawing its
+//! triangles; the convex-hull and Poisson
 //! entries work on the input cloud.
 
 use vitreous::{IDENTITY, NormalEstimation, PointCloud, Result, TriangleMesh};
 
-use crate::{CANS, Entry, cloud_only, cloud_with_message};
+use crate::{CANS, Entry, cloud_only, cloud_with_message, mesh_with_message};
 
 pub const ENTRIES: &[Entry] = &[
     Entry {
         name: "create_cylinder_mesh",
         sample: CANS,
         run: |_| {
-            described(vitreous::create_cylinder_mesh(
-                0.01, 0.02, 20, 4, true, 1e-6, IDENTITY, true,
-            )?)
+            described(
+                vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, IDENTITY, true)?,
+                false,
+            )
         },
     },
     Entry {
         name: "create_plane_mesh",
         sample: CANS,
-        run: |_| described(vitreous::create_plane_mesh(IDENTITY, 1.0, 1.0, 0.01, true)?),
+        run: |_| {
+            described(
+                vitreous::create_plane_mesh(IDENTITY, 1.0, 1.0, 0.01, true)?,
+                false,
+            )
+        },
     },
     Entry {
         name: "create_sphere_mesh",
         sample: CANS,
-        run: |_| described(vitreous::create_sphere_mesh(IDENTITY, 0.01, 20, true)?),
+        run: |_| described(vitreous::create_sphere_mesh(IDENTITY, 0.01, 20, true)?, false),
     },
     Entry {
         name: "create_torus_mesh",
         sample: CANS,
-        run: |_| described(vitreous::create_torus_mesh(IDENTITY, 0.01, 0.005, 20, 10, true)?),
+        run: |_| {
+            described(
+                vitreous::create_torus_mesh(IDENTITY, 0.01, 0.005, 20, 10, true)?,
+                false,
+            )
+        },
     },
     Entry {
         name: "convert_mesh_to_point_cloud",
@@ -47,7 +59,6 @@ pub const ENTRIES: &[Entry] = &[
         run: |_| {
             let can = vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, IDENTITY, false)?;
             let open = vitreous::filter_mesh_using_cylinder_base_removal(&can, 0.001, true)?;
-            let normals = open.vertex_normals().map(<[_]>::to_vec);
             let message = format!(
                 "{} of {} vertices, {} of {} triangles left, watertight {}",
                 open.len(),
@@ -56,16 +67,13 @@ pub const ENTRIES: &[Entry] = &[
                 can.triangle_count(),
                 open.is_watertight()
             );
-            Ok(cloud_with_message(
-                message,
-                PointCloud::from_parts(open.vertices().to_vec(), normals, None)?,
-            ))
+            mesh_with_message(message, open, false)
         },
     },
     Entry {
         name: "reconstruct_mesh_using_convex_hull",
         sample: CANS,
-        run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?),
+        run: |cloud| described(vitreous::reconstruct_mesh_using_convex_hull(cloud, false)?, true),
     },
     Entry {
         name: "generate_grasps_using_antipodal_sampler",
@@ -108,11 +116,7 @@ pub const ENTRIES: &[Entry] = &[
                 surface.surface_area(),
                 surface.is_watertight()
             );
-            let normals = surface.vertex_normals().map(<[_]>::to_vec);
-            Ok(cloud_with_message(
-                message,
-                PointCloud::from_parts(surface.vertices().to_vec(), normals, None)?,
-            ))
+            mesh_with_message(message, surface, true)
         },
     },
     Entry {
@@ -140,8 +144,9 @@ pub const ENTRIES: &[Entry] = &[
     },
 ];
 
-/// The mesh's vertices and normals as a cloud, with its size, area and volume.
-fn described(mesh: TriangleMesh) -> Result<crate::Outcome> {
+/// The mesh's vertices and normals as a cloud, with its size, area and
+/// volume; made from the input or not.
+fn described(mesh: TriangleMesh, from_input: bool) -> Result<crate::Outcome> {
     let message = format!(
         "{} vertices, {} triangles, watertight {}, area {:.6e}, volume {:.6e}",
         mesh.len(),
@@ -150,7 +155,5 @@ fn described(mesh: TriangleMesh) -> Result<crate::Outcome> {
         mesh.surface_area(),
         mesh.volume()?
     );
-    let normals = mesh.vertex_normals().map(<[_]>::to_vec);
-    let cloud = PointCloud::from_parts(mesh.vertices().to_vec(), normals, None)?;
-    Ok(cloud_with_message(message, cloud))
+    mesh_with_message(message, mesh, from_input)
 }

@@ -75,6 +75,8 @@ pub const ENTRIES: &[Entry] = &[
                 plane: Some(TABLE_PLANE),
                 message: format!("Plane normal [{:.6}, {:.6}, {:.6}]", normal.x, normal.y, normal.z),
                 normal_lines: false,
+                mesh: None,
+                from_input: true,
             })
         },
     },

@@ -112,6 +112,62 @@ impl Picture {
         }
     }
 
+    /// The triangle of `corners` (each `(x, y, depth)`) filled with `color`
+    /// at the pixels whose centres it covers within `columns`, depth-tested
+    /// with the depth interpolated across it.
+    pub(crate) fn fill_triangle(&mut self, corners: [[f32; 3]; 3], columns: (usize, usize), color: [u8; 3]) {
+        let [a, b, c] = corners;
+        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        if area == 0.0 || !area.is_finite() {
+            return;
+        }
+        let low_x = corners
+            .iter()
+            .map(|p| p[0])
+            .fold(f32::INFINITY, f32::min)
+            .floor()
+            .max(columns.0 as f32);
+        let high_x = corners
+            .iter()
+            .map(|p| p[0])
+            .fold(f32::NEG_INFINITY, f32::max)
+            .ceil()
+            .min(columns.1 as f32);
+        let low_y = corners
+            .iter()
+            .map(|p| p[1])
+            .fold(f32::INFINITY, f32::min)
+            .floor()
+            .max(0.0);
+        let high_y = corners
+            .iter()
+            .map(|p| p[1])
+            .fold(f32::NEG_INFINITY, f32::max)
+            .ceil()
+            .min(self.height as f32);
+        let edge = |p: [f32; 3], q: [f32; 3], x: f32, y: f32| {
+            (q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0])
+        };
+        for py in low_y as usize..high_y.max(low_y) as usize {
+            for px in low_x as usize..high_x.max(low_x) as usize {
+                let (x, y) = (px as f32 + 0.5, py as f32 + 0.5);
+                let weights = [
+                    edge(b, c, x, y) / area,
+                    edge(c, a, x, y) / area,
+                    edge(a, b, x, y) / area,
+                ];
+                if weights.iter().all(|&w| w >= 0.0) {
+                    let depth = weights[0] * a[2] + weights[1] * b[2] + weights[2] * c[2];
+                    let at = py * self.width + px;
+                    if depth < self.depth[at] {
+                        self.depth[at] = depth;
+                        self.pixels[at] = color;
+                    }
+                }
+            }
+        }
+    }
+
     /// A line `width` pixels wide from `a` to `b` (each `(x, y, depth)`), depth-tested.
     pub(crate) fn line(&mut self, a: [f32; 3], b: [f32; 3], width: usize, color: [u8; 3]) {
         let steps = ((b[0] - a[0]).abs().max((b[1] - a[1]).abs()).ceil() as usize).clamp(1, 20_000);

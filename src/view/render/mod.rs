@@ -2,7 +2,8 @@
 //! left, the output on the right, from one camera; points in their own colours
 //! (or coloured by height), the plane as a green rectangle sized to the cloud
 //! and its normal as a red arrow, optionally the points' normals as short
-//! lines, a title and point count on each half.
+//! lines, or a mesh as shaded triangles, a title and point (or triangle)
+//! count on each half.
 //!
 //! Points are splatted into a depth buffer, so a million points render in a
 //! few tens of milliseconds.
@@ -31,6 +32,7 @@ use nalgebra::{Point3, Vector3};
 pub use canvas::Picture;
 
 use crate::cloud::PointCloud;
+use crate::mesh::TriangleMesh;
 use crate::plane::Plane;
 use crate::view::colors::{NORMAL_RED, PLANE_GREEN};
 use crate::view::footprint::Footprint;
@@ -61,6 +63,7 @@ pub struct View<'a> {
     cloud: &'a PointCloud,
     plane: Option<Plane>,
     normal_lines: bool,
+    mesh: Option<&'a TriangleMesh>,
 }
 
 impl<'a> View<'a> {
@@ -78,7 +81,30 @@ impl<'a> View<'a> {
             cloud,
             plane: None,
             normal_lines: false,
+            mesh: None,
         }
+    }
+
+    /// The same view drawing `mesh` as triangles shaded by how squarely
+    /// they face the camera (in the vertices' colours where the mesh has
+    /// them), instead of the cloud's points; the cloud still frames the
+    /// camera, so pass the mesh's vertices or the cloud it was made from.
+    ///
+    /// ```
+    /// use vitreous::{PointCloud, TriangleMesh, render::View};
+    ///
+    /// let ring = TriangleMesh::torus(1.0, 0.3, 40, 20)?;
+    /// let vertices = PointCloud::new(ring.vertices().to_vec());
+    /// let view = View::new("torus", &vertices).with_mesh(&ring);
+    /// let picture = vitreous::render::render_before_after(&view, &view, 320, 160);
+    /// let drawn = (0..160).flat_map(|x| (60..160).map(move |y| (x, y)));
+    /// assert!(drawn.filter(|&(x, y)| picture.pixel(x, y) != [250, 250, 250]).count() > 1_000);
+    /// # Ok::<(), vitreous::Error>(())
+    /// ```
+    #[must_use]
+    pub fn with_mesh(mut self, mesh: &'a TriangleMesh) -> Self {
+        self.mesh = Some(mesh);
+        self
     }
 
     /// The same view with the cloud's normals drawn as short lines from
@@ -128,7 +154,10 @@ pub fn render_before_after(before: &View<'_>, after: &View<'_>, width: usize, he
     let camera = Camera::framing(&[before, after], width / 2, height.saturating_sub(TITLE_BAND));
     for (half, view) in [before, after].into_iter().enumerate() {
         let left = half * (width / 2);
-        draw_points(&mut picture, &camera, view.cloud, left);
+        match view.mesh {
+            Some(mesh) => draw_mesh(&mut picture, &camera, mesh, left),
+            None => draw_points(&mut picture, &camera, view.cloud, left),
+        }
         if let Some(plane) = view.plane {
             draw_plane(&mut picture, &camera, &plane, view.cloud, left);
         }
@@ -136,12 +165,11 @@ pub fn render_before_after(before: &View<'_>, after: &View<'_>, width: usize, he
             draw_normals(&mut picture, &camera, view.cloud, left);
         }
         picture.text(left + 12, 6, view.title, true);
-        picture.text(
-            left + 12,
-            30,
-            &format!("{} points", thousands(view.cloud.len())),
-            false,
-        );
+        let count = match view.mesh {
+            Some(mesh) => format!("{} triangles", thousands(mesh.triangle_count())),
+            None => format!("{} points", thousands(view.cloud.len())),
+        };
+        picture.text(left + 12, 30, &count, false);
     }
     for y in 0..picture.height() {
         picture.splat(
@@ -254,6 +282,42 @@ fn draw_points(picture: &mut Picture, camera: &Camera, cloud: &PointCloud, left:
                 .map_or_else(|| camera.height_color(&p), |colors| colors[index]);
             picture.splat(x + left as f32, y, depth, size, color);
         }
+    }
+}
+
+/// Light falls from over the camera's shoulder: this much of the shade
+/// is ambient, the rest by how squarely a triangle faces the light.
+const AMBIENT: f64 = 0.3;
+
+/// The mesh's triangles, nearest over farthest, each shaded by the cosine
+/// between its normal and the light (both sides lit, so open meshes read).
+fn draw_mesh(picture: &mut Picture, camera: &Camera, mesh: &TriangleMesh, left: usize) {
+    let light = (camera.up * 0.5 - camera.forward + camera.right * 0.3).normalize();
+    let columns = (left, left + camera.centre_x as usize * 2);
+    let colors = mesh.vertex_colors();
+    for triangle in mesh.triangles() {
+        let world = triangle.map(|c| mesh.vertices()[c as usize].coords.cast::<f64>());
+        let Some(normal) = (world[1] - world[0])
+            .cross(&(world[2] - world[0]))
+            .try_normalize(0.0)
+        else {
+            continue;
+        };
+        let projected = world.map(|p| camera.project(&p));
+        let [Some(a), Some(b), Some(c)] = projected else {
+            continue;
+        };
+        let base = colors.map_or([150.0, 170.0, 200.0], |colors| {
+            let sum = triangle.iter().fold([0.0; 3], |sum, &v| {
+                let rgb = colors[v as usize];
+                [0, 1, 2].map(|k| sum[k] + f64::from(rgb[k]))
+            });
+            sum.map(|s| s / 3.0)
+        });
+        let shade = AMBIENT + (1.0 - AMBIENT) * normal.dot(&light).abs();
+        let color = base.map(|channel| (channel * shade).round().clamp(0.0, 255.0) as u8);
+        let shift = |p: [f32; 3]| [p[0] + left as f32, p[1], p[2]];
+        picture.fill_triangle([shift(a), shift(b), shift(c)], columns, color);
     }
 }
 
