@@ -4,7 +4,7 @@
 //! triangles; the convex-hull and Poisson
 //! entries work on the input cloud.
 
-use vitreous::{IDENTITY, NormalEstimation, PointCloud, Result, TriangleMesh};
+use vitreous::{IDENTITY, NormalEstimation, NormalOrientation, PointCloud, Result, TriangleMesh};
 
 use crate::{CANS, Entry, cloud_only, cloud_with_message, mesh_with_message};
 
@@ -105,9 +105,10 @@ pub const ENTRIES: &[Entry] = &[
         sample: CANS,
         run: |cloud| {
             // The scan has no normals: estimated from 30 neighbours each,
-            // facing the camera at the origin, which is outward for what
-            // it saw.
-            let oriented = cloud.estimate_normals(&NormalEstimation::new())?;
+            // signed consistently along a spanning tree (the cans' far
+            // sides, which a sensor would not see, face away from it).
+            let consistent = NormalOrientation::ConsistentTangentPlane { neighbors: 10 };
+            let oriented = cloud.estimate_normals(&NormalEstimation::new().orientation(consistent))?;
             let surface = vitreous::reconstruct_mesh_using_poisson(&oriented, 8, 0, 1.05)?;
             let message = format!(
                 "{} vertices, {} triangles, area {:.6e}, watertight {} (trimmed where the scan saw nothing)",
