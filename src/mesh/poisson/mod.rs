@@ -18,8 +18,8 @@ use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 
 /// The deepest grid [`PointCloud::poisson_surface`] builds: 2^8 cells a
-/// side, about 17 million nodes and 600 MB of working memory. Each level
-/// deeper multiplies both by eight.
+/// side, about 17 million nodes, each holding about eight f32 values
+/// while the solve runs. Each level deeper multiplies the nodes by eight.
 pub const MAX_POISSON_DEPTH: u32 = 8;
 
 /// The coarsest depth: the grid keeps three empty cells around the points,
