@@ -1,4 +1,5 @@
-//! Writes the sample scenes of `data/` from the crate's seeded generator:
+//! Writes the sample scenes and mesh of `data/` from the crate's seeded
+//! generator and primitives:
 //! `cargo run --release --example make_sample_data [-- <output folder>]`.
 
 use std::path::PathBuf;
@@ -17,5 +18,9 @@ fn main() -> vitreous::Result<()> {
         vitreous::io::save_point_cloud(&cloud, &path)?;
         println!("wrote {} ({} points)", path.display(), cloud.len());
     }
+    let (name, mesh) = vitreous::synthetic::sample_mesh();
+    let path = folder.join(name);
+    vitreous::io::save_mesh(&mesh, &path)?;
+    println!("wrote {} ({} triangles)", path.display(), mesh.triangle_count());
     Ok(())
 }

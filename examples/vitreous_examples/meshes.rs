@@ -1,8 +1,9 @@
 //! The mesh entries: the primitives build the SDK docs' shape (the input
 //! cloud is not read) and log its size, area and volume, `--output` saving
 //! the mesh's vertices with their normals and `--render` drawing its
-//! triangles; the convex-hull and Poisson
-//! entries work on the input cloud.
+//! triangles; the sampling, base-removal and grasp entries work on the
+//! shipped `data/can_mesh.ply`, the convex-hull and Poisson entries on the
+//! input cloud.
 
 use vitreous::{IDENTITY, NormalEstimation, NormalOrientation, PointCloud, Result, TriangleMesh};
 
@@ -48,8 +49,8 @@ pub const ENTRIES: &[Entry] = &[
         name: "convert_mesh_to_point_cloud",
         sample: CANS,
         run: |_| {
-            let ball = vitreous::create_sphere_mesh(IDENTITY, 0.01, 20, true)?;
-            let even = vitreous::convert_mesh_to_point_cloud(&ball, 1000, "poisson_disk", 5, None, false)?;
+            let even =
+                vitreous::convert_mesh_to_point_cloud(&shipped_can()?, 1000, "poisson_disk", 5, None, false)?;
             Ok(cloud_only(even, "Sampled (Poisson disk)"))
         },
     },
@@ -57,7 +58,7 @@ pub const ENTRIES: &[Entry] = &[
         name: "filter_mesh_using_cylinder_base_removal",
         sample: CANS,
         run: |_| {
-            let can = vitreous::create_cylinder_mesh(0.01, 0.02, 20, 4, true, 1e-6, IDENTITY, false)?;
+            let can = shipped_can()?;
             let open = vitreous::filter_mesh_using_cylinder_base_removal(&can, 0.001, true)?;
             let message = format!(
                 "{} of {} vertices, {} of {} triangles left, watertight {}",
@@ -79,9 +80,9 @@ pub const ENTRIES: &[Entry] = &[
         name: "generate_grasps_using_antipodal_sampler",
         sample: CANS,
         run: |_| {
-            // A can of 3 cm diameter standing upright, grasped from above
-            // (the default approach) by a gripper opening to 4 cm.
-            let can = vitreous::create_cylinder_mesh(0.015, 0.1, 40, 4, true, 1e-6, IDENTITY, true)?;
+            // The shipped can, 3 cm across, standing upright, grasped from
+            // above (the default approach) by a gripper opening to 4 cm.
+            let can = shipped_can()?;
             let (poses, scores, candidates) = vitreous::generate_grasps_using_antipodal_sampler(
                 &can, 20, IDENTITY, -0.95, 0.04, 0.005, 1_000, None, None, 20.0, 1.0, 0.0, None, 0.0, 180.0,
             )?;
@@ -144,6 +145,11 @@ pub const ENTRIES: &[Entry] = &[
         },
     },
 ];
+
+/// The shipped sample mesh: a can 30 mm across and 100 mm tall, in metres.
+fn shipped_can() -> Result<TriangleMesh> {
+    vitreous::io::load_mesh(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("data/can_mesh.ply"))
+}
 
 /// The mesh's vertices and normals as a cloud, with its size, area and
 /// volume; made from the input or not.
