@@ -1,13 +1,11 @@
 //! The reconstruction cube and its grid, and the samples in grid units with
 //! the surface area each stands for.
 
-use hashbrown::HashMap;
 use nalgebra::{Point3, Vector3};
 
 use super::PoissonSurface;
 use crate::error::{Error, Result};
 use crate::kernel::bounds::bounding_box;
-use crate::kernel::shards::table_hasher;
 
 /// Empty cells kept between the points and each face of the cube: the
 /// quadratic splat reaches a cell and a half from a sample, and the
@@ -87,12 +85,11 @@ impl Domain {
             .iter()
             .map(|p| [0, 1, 2].map(|axis| (f64::from(p[axis]) - self.origin[axis]) / self.cell))
             .collect();
-        let counts = density_counts(&points, DENSITY_CELLS);
+        let density = CubeCounts::of(&points, self.cells, DENSITY_CELLS);
         let weights: Vec<f64> = points
             .iter()
             .map(|point| {
-                (DENSITY_CELLS * DENSITY_CELLS) as f64
-                    / f64::from(counts[&density_cube(point, DENSITY_CELLS)])
+                (DENSITY_CELLS * DENSITY_CELLS) as f64 / f64::from(density.counts[density.index(point)])
             })
             .collect();
         let normals = normals
@@ -111,20 +108,38 @@ impl Domain {
     }
 }
 
-/// The cube of `cells` cells a side holding a point in grid units, packed
-/// in one key.
-fn density_cube(point: &[f64; 3], cells: usize) -> u64 {
-    let [x, y, z] = point.map(|c| (c as usize / cells) as u64);
-    (z << 42) | (y << 21) | x
+/// The number of samples in each cube of `cells` cells a side tiling the
+/// grid, x fastest.
+pub(super) struct CubeCounts {
+    /// Cubes along each side.
+    pub(super) cubes: usize,
+    cells: usize,
+    pub(super) counts: Vec<u32>,
 }
 
-/// The number of samples in each cube of `cells` cells a side.
-fn density_counts(points: &[[f64; 3]], cells: usize) -> HashMap<u64, u32, foldhash::fast::FixedState> {
-    let mut counts = HashMap::with_hasher(table_hasher());
-    for point in points {
-        *counts.entry(density_cube(point, cells)).or_insert(0) += 1;
+impl CubeCounts {
+    /// The counts of `points` (grid units) over a grid of `grid_cells`
+    /// cells a side.
+    pub(super) fn of(points: &[[f64; 3]], grid_cells: usize, cells: usize) -> CubeCounts {
+        let cubes = grid_cells.div_ceil(cells);
+        let mut density = CubeCounts {
+            cubes,
+            cells,
+            counts: vec![0; cubes * cubes * cubes],
+        };
+        for point in points {
+            let index = density.index(point);
+            density.counts[index] += 1;
+        }
+        density
     }
-    counts
+
+    /// The index of the cube holding a point in grid units (clamped to the
+    /// grid).
+    pub(super) fn index(&self, point: &[f64; 3]) -> usize {
+        let [x, y, z] = point.map(|c| (c.max(0.0) as usize / self.cells).min(self.cubes - 1));
+        (z * self.cubes + y) * self.cubes + x
+    }
 }
 
 /// The oriented samples in grid units.

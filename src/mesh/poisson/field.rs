@@ -2,7 +2,7 @@
 //! vector field on the grid's edges, then its (negated) divergence at the
 //! nodes.
 
-use super::domain::{Grid, Samples};
+use super::domain::Samples;
 
 /// The quadratic B-spline's weights at the lattice points `c - 1`, `c`,
 /// `c + 1` around the nearest one `c` to `coordinate`.
@@ -17,18 +17,14 @@ fn quadratic_weights(coordinate: f64) -> (isize, [f64; 3]) {
     (nearest as isize, weights)
 }
 
-/// `Gᵀ V` at every node of a grid of `side` nodes a side, where `V` is the
+/// Adds `Gᵀ V` to `sums`, the nodes of a grid of `side` nodes a side, where `V` is the
 /// field the indicator's gradient should match: minus each sample's
 /// weighted normal (the indicator is 1 inside, 0 outside), splatted with the
 /// quadratic B-spline onto the edges of each axis (an x edge joins node
 /// `(i, j, k)` to `(i + 1, j, k)` and sits at its middle), and `G` the
 /// difference along each edge. Serial in sample order, so the sums are
 /// the same bytes on any thread count.
-pub(super) fn divergence(samples: &Samples, side: usize) -> Grid {
-    let mut grid = Grid {
-        side,
-        values: vec![0.0; side * side * side],
-    };
+pub(super) fn add_divergence(samples: &Samples, side: usize, sums: &mut [f32]) {
     let strides = [1, side, side * side];
     for (point, normal) in samples.points.iter().zip(&samples.normals) {
         for axis in 0..3 {
@@ -45,12 +41,11 @@ pub(super) fn divergence(samples: &Samples, side: usize) -> Grid {
                             splats[2].0 + dz as isize - 1,
                         ];
                         let start = (0..3).map(|a| start[a] as usize * strides[a]).sum::<usize>();
-                        grid.values[start + strides[axis]] += value as f32;
-                        grid.values[start] -= value as f32;
+                        sums[start + strides[axis]] += value as f32;
+                        sums[start] -= value as f32;
                     }
                 }
             }
         }
     }
-    grid
 }

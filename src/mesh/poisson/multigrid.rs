@@ -278,7 +278,7 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
     }
     // The finest level's `b` holds the residual and its `x` the
     // preconditioned residual, so the solve needs only three more grids.
-    levels[0].b = field::divergence(samples, side).values;
+    field::add_divergence(samples, side, &mut levels[0].b);
     clear_faces(&mut levels[0].b, side);
     let rhs_norm = dot(&levels[0].b, &levels[0].b).sqrt();
     let mut x = vec![0.0f32; levels[0].b.len()];

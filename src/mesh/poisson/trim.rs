@@ -2,7 +2,7 @@
 //! sample, which the solve invents to close holes and open borders, and
 //! the triangles that use them.
 
-use super::domain::Samples;
+use super::domain::{CubeCounts, Samples};
 use super::tetrahedra::Surface;
 use crate::kernel::parallel;
 
@@ -20,18 +20,9 @@ pub(super) fn trimmed(surface: Surface, cells: usize, samples: &Samples, ratio: 
     if ratio == 0.0 || surface.points.is_empty() {
         return surface;
     }
-    let cubes = cells.div_ceil(TRIM_CELLS);
-    let cube_of = |point: &[f64; 3]| point.map(|c| (c.max(0.0) as usize / TRIM_CELLS).min(cubes - 1));
-    let mut counts = vec![0u32; cubes * cubes * cubes];
-    for point in &samples.points {
-        let [x, y, z] = cube_of(point);
-        counts[(z * cubes + y) * cubes + x] += 1;
-    }
-    let summed = box_sums(counts, cubes);
-    let density = |point: [f64; 3]| -> u32 {
-        let [x, y, z] = cube_of(&point);
-        summed[(z * cubes + y) * cubes + x]
-    };
+    let mut density = CubeCounts::of(&samples.points, cells, TRIM_CELLS);
+    density.counts = box_sums(std::mem::take(&mut density.counts), density.cubes);
+    let density = |point: [f64; 3]| -> u32 { density.counts[density.index(&point)] };
     let mut sample_densities = parallel::map_collect(&samples.points, |point| density(*point));
     let middle = sample_densities.len() / 2;
     let median = f64::from(*sample_densities.select_nth_unstable(middle).1);
