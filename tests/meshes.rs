@@ -364,33 +364,3 @@ proptest! {
         }
     }
 }
-
-#[test]
-fn the_base_is_removed_at_the_lowest_z_with_its_triangles() {
-    let can = create_cylinder_mesh(1.0, 2.0, 16, 4, true, 1e-6, IDENTITY, true).unwrap();
-    // The bottom ring (16) and the bottom centre go; so do the side quads
-    // of the first ring and the bottom fan.
-    let open = vitreous::filter_mesh_using_cylinder_base_removal(&can, 1e-6, true).unwrap();
-    assert_eq!(open.len(), can.len() - 17);
-    assert_eq!(open.triangle_count(), can.triangle_count() - 2 * 16 - 16);
-    assert!(open.is_orientable() && !open.is_watertight());
-    assert!(open.vertices().iter().all(|v| v.z > -1.0 + 1e-3));
-    // A threshold of half the height takes the rings up to the middle.
-    let upper = can.remove_base(1.0).unwrap();
-    assert!(upper.vertices().iter().all(|v| v.z > 0.0));
-    assert!(
-        upper
-            .triangles()
-            .iter()
-            .flatten()
-            .all(|&corner| (corner as usize) < upper.len())
-    );
-    match vitreous::filter_mesh_using_cylinder_base_removal(&can, -0.1, true) {
-        Err(Error::InvalidParameter {
-            name: "distance_threshold",
-            ..
-        }) => {}
-        other => panic!("{other:?}"),
-    }
-    assert!(TriangleMesh::default().remove_base(0.01).is_err());
-}

@@ -332,9 +332,10 @@ pub fn convert_mesh_to_point_cloud(
 }
 
 /// The SDK's `filter_mesh_using_cylinder_base_removal`:
-/// [`TriangleMesh::remove_base`] (the base sought at the lowest z of the
-/// mesh's own frame, which the SDK leaves unstated), then vertex normals
-/// recomputed when `compute_vertex_normals`. The SDK's defaults: threshold
+/// [`TriangleMesh::remove_base`] (the axis from the surface's principal
+/// axes, the base the end with the flatter, larger cap: the rule, which the
+/// SDK leaves unstated, is on [`TriangleMesh::cylinder_base`]), then vertex
+/// normals recomputed when `compute_vertex_normals`. The SDK's defaults: threshold
 /// 0.01, normals computed.
 ///
 /// # Errors
