@@ -224,8 +224,11 @@ impl PointCloud {
         let samples = domain.samples(self.positions(), normals);
         let indicator = multigrid::solve(&domain, &samples, params.point_weight);
         let level = samples.mean_value(&indicator);
-        let surface = tetrahedra::extract(&indicator, level);
-        let surface = trim::trimmed(surface, domain.cells, &samples, params.density_trim);
+        let density = trim::Density::of(&samples, domain.cells, params.density_trim);
+        let surface = tetrahedra::extract(&indicator, level, |node| {
+            density.as_ref().is_none_or(|density| density.may_be_dense(node))
+        });
+        let surface = trim::trimmed(surface, density.as_ref());
         let mut mesh = tetrahedra::settled(surface, &domain, &indicator, level);
         mesh.compute_vertex_normals();
         Ok(mesh)

@@ -35,8 +35,9 @@ pub(super) struct Surface {
     pub(super) triangles: Vec<[u32; 3]>,
 }
 
-/// The surface of `grid - level` at zero.
-pub(super) fn extract(grid: &Grid, level: f64) -> Surface {
+/// The surface of `grid - level` at zero, in the cells for which `wanted`
+/// of their lowest node holds.
+pub(super) fn extract(grid: &Grid, level: f64, wanted: impl Fn([usize; 3]) -> bool + Sync) -> Surface {
     let side = grid.side;
     let plane = side * side;
     let offsets: [usize; 8] =
@@ -58,7 +59,7 @@ pub(super) fn extract(grid: &Grid, level: f64) -> Surface {
             for i in 0..side - 1 {
                 let base = row + i;
                 let corners = offsets.map(|offset| inside[base + offset]);
-                if corners.iter().all(|&b| b == corners[0]) {
+                if corners.iter().all(|&b| b == corners[0]) || !wanted([i, j, k]) {
                     continue;
                 }
                 let values = offsets.map(|offset| f64::from(grid.values[base + offset]) - level);

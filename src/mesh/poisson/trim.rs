@@ -11,24 +11,71 @@ use crate::kernel::parallel;
 /// to six cells.
 const TRIM_CELLS: usize = 2;
 
-/// `surface` without the vertices whose density is below `ratio` times the
-/// median sample's, nor the triangles using them; unchanged when `ratio` is
-/// 0. The samples set the scale, not the vertices: where the solve invents
-/// more surface than the scan holds, most vertices are far from samples.
-/// `cells` is the grid's cells a side.
-pub(super) fn trimmed(surface: Surface, cells: usize, samples: &Samples, ratio: f64) -> Surface {
-    if ratio == 0.0 || surface.points.is_empty() {
-        return surface;
+/// Which points in grid units lie where the samples are dense enough to
+/// keep the surface there.
+pub(super) struct Density {
+    counts: CubeCounts,
+    /// The least count kept: `ratio` times the median sample's.
+    threshold: f64,
+}
+
+impl Density {
+    /// The density of `samples` on a grid of `cells` cells a side, keeping
+    /// counts of at least `ratio` times the median sample's; `None` when
+    /// `ratio` is 0 (nothing is trimmed) or there are no samples. The
+    /// samples set the scale, not the vertices: where the solve invents
+    /// more surface than the scan holds, most vertices are far from
+    /// samples.
+    pub(super) fn of(samples: &Samples, cells: usize, ratio: f64) -> Option<Density> {
+        if ratio == 0.0 || samples.points.is_empty() {
+            return None;
+        }
+        let mut counts = CubeCounts::of(&samples.points, cells, TRIM_CELLS);
+        counts.counts = box_sums(std::mem::take(&mut counts.counts), counts.cubes);
+        let mut sample_counts =
+            parallel::map_collect(&samples.points, |point| counts.counts[counts.index(point)]);
+        let middle = sample_counts.len() / 2;
+        let median = f64::from(*sample_counts.select_nth_unstable(middle).1);
+        Some(Density {
+            counts,
+            threshold: ratio * median,
+        })
     }
-    let mut density = CubeCounts::of(&samples.points, cells, TRIM_CELLS);
-    density.counts = box_sums(std::mem::take(&mut density.counts), density.cubes);
-    let density = |point: [f64; 3]| -> u32 { density.counts[density.index(&point)] };
-    let mut sample_densities = parallel::map_collect(&samples.points, |point| density(*point));
-    let middle = sample_densities.len() / 2;
-    let median = f64::from(*sample_densities.select_nth_unstable(middle).1);
-    let dense: Vec<bool> = parallel::map_collect(&surface.points, |point| {
-        f64::from(density(*point)) >= ratio * median
-    });
+
+    /// Whether the surface is kept at `point`.
+    pub(super) fn is_dense(&self, point: &[f64; 3]) -> bool {
+        f64::from(self.counts.counts[self.counts.index(point)]) >= self.threshold
+    }
+
+    /// Whether any point of the cell whose lowest node is `node` may be
+    /// kept: a point of the closed cell lies in the cube of one of its
+    /// corners, so if none of those is dense, every vertex the cell makes
+    /// is trimmed and it need not be cut at all.
+    pub(super) fn may_be_dense(&self, node: [usize; 3]) -> bool {
+        let cubes = self.counts.cubes;
+        let span = node.map(|c| {
+            [
+                (c / TRIM_CELLS).min(cubes - 1),
+                ((c + 1) / TRIM_CELLS).min(cubes - 1),
+            ]
+        });
+        span[2].iter().any(|&z| {
+            span[1].iter().any(|&y| {
+                span[0]
+                    .iter()
+                    .any(|&x| f64::from(self.counts.counts[(z * cubes + y) * cubes + x]) >= self.threshold)
+            })
+        })
+    }
+}
+
+/// `surface` without the vertices that are not [`Density::is_dense`], nor
+/// the triangles using them; unchanged without a density.
+pub(super) fn trimmed(surface: Surface, density: Option<&Density>) -> Surface {
+    let Some(density) = density else {
+        return surface;
+    };
+    let dense: Vec<bool> = parallel::map_collect(&surface.points, |point| density.is_dense(point));
     let triangles: Vec<[u32; 3]> = surface
         .triangles
         .into_iter()
