@@ -103,6 +103,19 @@ impl Level {
         clear_faces(out, side);
     }
 
+    /// The first damped Jacobi sweep from `x = 0`, whose residual is `b`
+    /// itself (zero on the faces): the same values as [`Level::smooth`]
+    /// without applying the operator.
+    fn smooth_from_zero(&mut self) {
+        let (b, diagonal) = (&self.b, &self.diagonal);
+        parallel::map_chunks_mut(&mut self.x, |chunk, values| {
+            let start = chunk * parallel::CHUNK_LEN;
+            for (offset, value) in values.iter_mut().enumerate() {
+                *value = b[start + offset] * diagonal[start + offset];
+            }
+        });
+    }
+
     /// One damped Jacobi sweep.
     fn smooth(&mut self) {
         self.residual();
@@ -241,21 +254,23 @@ fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: 
     });
 }
 
-/// One V-cycle from `levels[0]` down.
+/// One V-cycle from `levels[0]` down, from `x = 0` at every level.
 fn v_cycle(levels: &mut [Level]) {
     let (level, coarser) = levels.split_first_mut().expect("a V-cycle needs a level");
-    let Some(next) = coarser.first_mut() else {
-        for _ in 0..COARSEST_SWEEPS {
-            level.smooth();
-        }
-        return;
+    let sweeps = if coarser.is_empty() {
+        COARSEST_SWEEPS
+    } else {
+        SMOOTHING_SWEEPS
     };
-    for _ in 0..SMOOTHING_SWEEPS {
+    level.smooth_from_zero();
+    for _ in 1..sweeps {
         level.smooth();
     }
+    let Some(next) = coarser.first_mut() else {
+        return;
+    };
     level.residual();
     restrict(&level.scratch, level.side, &mut next.b, next.side);
-    next.x.fill(0.0);
     v_cycle(coarser);
     let next = &coarser[0];
     prolong_add(&next.x, next.side, &mut level.x, level.side);
@@ -286,7 +301,6 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
         return Grid { side, values: x };
     }
     let precondition = |levels: &mut [Level]| {
-        levels[0].x.fill(0.0);
         v_cycle(levels);
         dot(&levels[0].b, &levels[0].x)
     };
