@@ -3,7 +3,8 @@
 //! uniform sampler, and the crop of the 1M-point tabletop by the padded
 //! hull of a posed sphere mesh beside a plain serial loop over the hull's
 //! face planes; screened Poisson reconstruction at depth 8 from 100k
-//! oriented samples of a sphere, a torus and an open cap (trimmed), beside
+//! oriented samples of a sphere, a torus, an open cap and the zoo's depth
+//! camera, and from the shipped cans scan (the last three trimmed), beside
 //! the unscreened solve of 2006 on the same grid; 100 antipodal grasps on
 //! a can of 8,000 triangles, with contact patches and without.
 //!
@@ -15,9 +16,10 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{Point3, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use vitreous::synthetic::Scene;
 use vitreous::{
-    AffineTransform, AntipodalSampling, IDENTITY, MeshSampling, MeshSamplingMethod, PointCloud,
-    PoissonSurface, TriangleMesh,
+    AffineTransform, AntipodalSampling, IDENTITY, MeshSampling, MeshSamplingMethod, NormalEstimation,
+    NormalOrientation, PointCloud, PoissonSurface, TriangleMesh,
 };
 
 /// Uniform points the plain way: running sums of the areas, one serial
@@ -114,11 +116,23 @@ fn meshes(c: &mut Criterion) {
     group.finish();
 }
 
-/// 100k oriented samples of the scene: a unit sphere, a torus of radii 1
-/// and 0.35, or the sphere's upper half (an open scan).
+/// The oriented samples of the scene: 100k of a unit sphere, a torus of
+/// radii 1 and 0.35, or the sphere's upper half (an open scan); 100k of the
+/// zoo's depth camera (with its flying pixels and their random normals);
+/// or the shipped cans scan (60k) with normals from 30 neighbours signed
+/// along a spanning tree, as the example does.
 fn poisson_scene(name: &str) -> PointCloud {
     let sampling = MeshSampling::new(100_000).seed(3);
     match name {
+        "depth camera" => Scene::DepthCamera.generate(100_000, 1),
+        "cans scan" => {
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/can_vertical_3_downsampled.ply");
+            let consistent = NormalOrientation::ConsistentTangentPlane { neighbors: 10 };
+            vitreous::io::load_point_cloud(path)
+                .unwrap()
+                .estimate_normals(&NormalEstimation::new().orientation(consistent))
+                .unwrap()
+        }
         "sphere" => TriangleMesh::sphere(1.0, 400)
             .unwrap()
             .sample_points(&sampling)
@@ -143,9 +157,13 @@ fn poisson_scene(name: &str) -> PointCloud {
 fn poisson(c: &mut Criterion) {
     let mut group = c.benchmark_group("mesh_poisson");
     group.sample_size(10);
-    for name in ["sphere", "torus", "open cap"] {
+    for name in ["sphere", "torus", "open cap", "depth camera", "cans scan"] {
         let cloud = poisson_scene(name);
-        let trim = if name == "open cap" { 0.1 } else { 0.0 };
+        let trim = if matches!(name, "sphere" | "torus") {
+            0.0
+        } else {
+            0.1
+        };
         let params = PoissonSurface::new().density_trim(trim);
         group.throughput(Throughput::Elements(cloud.len() as u64));
         group.bench_function(BenchmarkId::new("depth 8", name), |b| {
