@@ -292,7 +292,7 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
         shift += 1;
     }
     // The finest level's `b` holds the residual and its `x` the
-    // preconditioned residual, so the solve needs only three more grids.
+    // preconditioned residual, so the solve needs only two more grids.
     field::add_divergence(samples, side, &mut levels[0].b);
     clear_faces(&mut levels[0].b, side);
     let rhs_norm = dot(&levels[0].b, &levels[0].b).sqrt();
@@ -306,8 +306,11 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
     };
     let mut rz = precondition(&mut levels);
     let mut direction = levels[0].x.clone();
-    let mut product = vec![0.0f32; x.len()];
     for _ in 0..MAX_ITERATIONS {
+        // The operator's product goes into the finest level's scratch,
+        // which the next V-cycle overwrites only after the product is used:
+        // one grid fewer to allocate and touch.
+        let mut product = std::mem::take(&mut levels[0].scratch);
         levels[0].subtract_operator(&direction, None, &mut product);
         let curvature = -dot(&direction, &product);
         if curvature <= 0.0 {
@@ -316,6 +319,7 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
         let step = rz / curvature;
         add_scaled(&mut x, step, &direction);
         add_scaled(&mut levels[0].b, step, &product);
+        levels[0].scratch = product;
         if dot(&levels[0].b, &levels[0].b).sqrt() < TOLERANCE * rhs_norm {
             break;
         }
