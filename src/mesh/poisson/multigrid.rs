@@ -73,6 +73,23 @@ impl Level {
     /// `out = rhs - A input` (`rhs` 0 when `None`) at the interior nodes, 0
     /// on the faces.
     fn subtract_operator(&self, input: &[f32], rhs: Option<&[f32]>, out: &mut [f32]) {
+        match rhs {
+            Some(rhs) => self.laplacian_into(input, out, |row, values| {
+                for (value, r) in values.iter_mut().zip(&rhs[row..]) {
+                    *value += r;
+                }
+            }),
+            None => self.laplacian_into(input, out, |_, _| {}),
+        }
+        self.screening.subtract_product(input, out, None);
+        clear_faces(out, self.side);
+    }
+
+    /// `out = -L input` at the interior nodes, 0 on the faces, with `L` the
+    /// 7-point Laplacian, each row's interior then passed to `finish` with
+    /// the node index of its first entry while it is in cache: one pass
+    /// over the grid, a slab at a time, for every use of the operator.
+    fn laplacian_into(&self, input: &[f32], out: &mut [f32], finish: impl Fn(usize, &mut [f32]) + Sync) {
         let side = self.side;
         let plane = side * side;
         let laplacian = self.laplacian;
@@ -92,15 +109,9 @@ impl Level {
                         centre[i - 1] + centre[i + 1] + south[i] + north[i] + below[i] + above[i];
                     out[i] = -laplacian * (6.0 * centre[i] - neighbours);
                 }
-                if let Some(rhs) = rhs {
-                    for (o, r) in out.iter_mut().zip(&rhs[row..row + side]).take(side - 1).skip(1) {
-                        *o += r;
-                    }
-                }
+                finish(row + 1, &mut out[1..side - 1]);
             }
         });
-        self.screening.subtract_product(input, out);
-        clear_faces(out, side);
     }
 
     /// The first damped Jacobi sweep from `x = 0`, whose residual is `b`
@@ -116,16 +127,26 @@ impl Level {
         });
     }
 
-    /// One damped Jacobi sweep.
+    /// One damped Jacobi sweep, `x + D (b - A x)` with `D` the damped
+    /// inverse diagonal, in one pass over the grid into the scratch grid,
+    /// which then becomes `x`: the screening, nonzero only near samples,
+    /// subtracts its `D S x` after.
     fn smooth(&mut self) {
-        self.residual();
-        let (scratch, diagonal) = (&self.scratch, &self.diagonal);
-        parallel::map_chunks_mut(&mut self.x, |chunk, values| {
-            let start = chunk * parallel::CHUNK_LEN;
-            for (offset, value) in values.iter_mut().enumerate() {
-                *value += scratch[start + offset] * diagonal[start + offset];
+        let mut next = std::mem::take(&mut self.scratch);
+        let (x, b, diagonal) = (&self.x, &self.b, &self.diagonal);
+        self.laplacian_into(x, &mut next, |first, values| {
+            let end = first + values.len();
+            let parts = x[first..end]
+                .iter()
+                .zip(&diagonal[first..end])
+                .zip(&b[first..end]);
+            for (value, ((x, d), b)) in values.iter_mut().zip(parts) {
+                *value = x + d * (*value + b);
             }
         });
+        self.screening.subtract_product(x, &mut next, Some(diagonal));
+        clear_faces(&mut next, self.side);
+        self.scratch = std::mem::replace(&mut self.x, next);
     }
 }
 

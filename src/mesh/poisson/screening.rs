@@ -116,10 +116,11 @@ impl Screening {
         }
     }
 
-    /// `out -= S x`. The blocks of a slab of cells write two slabs of
-    /// nodes, so the even slabs run in parallel, then the odd ones: every
-    /// node adds its blocks' terms in the same order on any thread count.
-    pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32]) {
+    /// `out -= S x`, each node's term times its `scale` when given. The
+    /// blocks of a slab of cells write two slabs of nodes, so the even
+    /// slabs run in parallel, then the odd ones: every node adds its
+    /// blocks' terms in the same order on any thread count.
+    pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32], scale: Option<&[f32]>) {
         let pair = 2 * self.plane;
         for parity in 0..2 {
             let offset = parity * self.plane;
@@ -141,7 +142,8 @@ impl Screening {
                             };
                             sum += block.matrix[entry] * value;
                         }
-                        part[block.base + self.corners[row] - origin] -= sum;
+                        let node = block.base + self.corners[row];
+                        part[node - origin] -= scale.map_or(sum, |scale| scale[node] * sum);
                     }
                 }
             });
