@@ -118,3 +118,37 @@ fn box_sums(mut counts: Vec<u32>, cubes: usize) -> Vec<u32> {
     }
     counts
 }
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+
+    proptest! {
+        #[test]
+        fn a_cell_skipped_before_cutting_has_no_dense_point(
+            points in prop::collection::vec(prop::array::uniform3(0.0..16.0f64), 1..200),
+            probes in prop::collection::vec(prop::array::uniform3(0.0..15.0f64), 1..200),
+            ratio in 0.01..3.0f64,
+        ) {
+            let samples = Samples {
+                normals: vec![[0.0; 3]; points.len()],
+                weights: vec![1.0; points.len()],
+                points,
+            };
+            let density = Density::of(&samples, 16, ratio).unwrap();
+            for probe in probes {
+                // The probe and the corners of its cell, where vertices on
+                // the cell's edges may lie.
+                let node = probe.map(|c| c as usize);
+                for corner in 0..8 {
+                    let at: [f64; 3] = std::array::from_fn(|axis| (node[axis] + (corner >> axis & 1)) as f64);
+                    for point in [probe, at] {
+                        prop_assert!(!density.is_dense(&point) || density.may_be_dense(node));
+                    }
+                }
+            }
+        }
+    }
+}
