@@ -70,10 +70,14 @@ impl TriangleMesh {
         // origin keeps its digits.
         let reference = first.coords.cast::<f64>();
         let axis = self.axis_of_revolution(reference)?;
-        let along = |vertex: usize| axis.dot(&(self.vertices[vertex].coords.cast::<f64>() - reference));
-        let (low, high) = (0..self.vertices.len())
-            .map(along)
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), t| {
+        let along: Vec<f64> = self
+            .vertices
+            .iter()
+            .map(|vertex| axis.dot(&(vertex.coords.cast::<f64>() - reference)))
+            .collect();
+        let (low, high) = along
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(low, high), &t| {
                 (low.min(t), high.max(t))
             });
         let band = CAP_BAND * (high - low);
@@ -83,7 +87,7 @@ impl TriangleMesh {
                 .filter(|triangle| {
                     triangle
                         .iter()
-                        .all(|&corner| (along(corner as usize) - end).abs() <= band)
+                        .all(|&corner| (along[corner as usize] - end).abs() <= band)
                 })
                 .map(|&triangle| self.doubled_normal(triangle).dot(&axis).abs() / 2.0)
                 .sum::<f64>()

@@ -7,13 +7,13 @@ use crate::error::{Error, Result};
 
 impl TriangleMesh {
     /// The corners of `triangle` in f64.
-    pub(super) fn corners(&self, [a, b, c]: [u32; 3]) -> [Vector3<f64>; 3] {
+    pub(crate) fn corners(&self, [a, b, c]: [u32; 3]) -> [Vector3<f64>; 3] {
         [a, b, c].map(|corner| self.vertices[corner as usize].coords.cast::<f64>())
     }
 
     /// Twice the triangle's area along its normal: the cross product of two
     /// edges, in f64.
-    pub(super) fn doubled_normal(&self, triangle: [u32; 3]) -> Vector3<f64> {
+    pub(crate) fn doubled_normal(&self, triangle: [u32; 3]) -> Vector3<f64> {
         let [a, b, c] = self.corners(triangle);
         (b - a).cross(&(c - a))
     }

@@ -246,6 +246,20 @@ pub(crate) fn unit_normal(normal: Vector3<f64>, parameter: &'static str) -> Resu
     Ok(normal / length)
 }
 
+/// Two unit axes square to the unit `normal` and to each other, `normal`
+/// crossed with whichever of x and y lies less along it, then `normal`
+/// crossed with that: the same pair for the same normal, for drawing or
+/// measuring in the plane across it.
+pub(crate) fn in_plane_axes(normal: &Vector3<f64>) -> [Vector3<f64>; 2] {
+    let helper = if normal.x.abs() < 0.9 {
+        Vector3::x()
+    } else {
+        Vector3::y()
+    };
+    let first = normal.cross(&helper).normalize();
+    [first, normal.cross(&first)]
+}
+
 /// Euclidean length that neither overflows for huge nor underflows for tiny
 /// components: the vector is scaled by its largest magnitude first.
 fn stable_length(v: &Vector3<f64>) -> f64 {

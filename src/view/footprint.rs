@@ -4,7 +4,7 @@
 use nalgebra::Vector3;
 
 use crate::cloud::PointCloud;
-use crate::plane::Plane;
+use crate::plane::{Plane, in_plane_axes};
 
 /// Points sampled (at most) to find a footprint.
 const SAMPLES: usize = 50_000;
@@ -21,13 +21,7 @@ impl Footprint {
     /// The footprint of `cloud` on `plane`, or `None` for an empty cloud.
     pub(crate) fn of(plane: &Plane, cloud: &PointCloud) -> Option<Footprint> {
         let normal = plane.normal();
-        let helper = if normal.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let first = normal.cross(&helper).normalize();
-        let axes = [first, normal.cross(&first)];
+        let axes = in_plane_axes(&normal);
         let origin = -plane.offset() * normal;
         let (mut low, mut high) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for point in cloud

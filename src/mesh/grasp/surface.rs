@@ -7,11 +7,14 @@ use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
 use crate::mesh::TriangleMesh;
+use crate::plane::in_plane_axes;
 use crate::transform::AffineTransform;
 
-/// The posed triangles with their unit outward normals and running areas.
+/// The posed triangles with their centroids, unit outward normals and
+/// running areas.
 pub(super) struct WorldSurface {
     corners: Vec<[Point3<f64>; 3]>,
+    centroids: Vec<Point3<f64>>,
     normals: Vec<Vector3<f64>>,
     areas: Vec<f64>,
     running: Vec<f64>,
@@ -35,6 +38,7 @@ impl WorldSurface {
         let sign = if mirrors { -1.0 } else { 1.0 };
         let mut surface = WorldSurface {
             corners: Vec::new(),
+            centroids: Vec::new(),
             normals: Vec::new(),
             areas: Vec::new(),
             running: Vec::new(),
@@ -51,6 +55,9 @@ impl WorldSurface {
                 high = high.sup(&corner.coords);
             }
             total += area;
+            surface.centroids.push(Point3::from(
+                (corners[0].coords + corners[1].coords + corners[2].coords) / 3.0,
+            ));
             surface.corners.push(corners);
             surface
                 .normals
@@ -142,17 +149,10 @@ impl WorldSurface {
             return (contact.normal, 1.0);
         }
         let normal = contact.normal;
-        let helper = if normal.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let first = normal.cross(&helper).normalize();
-        let second = normal.cross(&first);
+        let [first, second] = in_plane_axes(&normal);
         let half = 0.5 * size;
         let (mut sum, mut area) = (Vector3::zeros(), 0.0);
-        for (index, corners) in self.corners.iter().enumerate() {
-            let centroid = Point3::from((corners[0].coords + corners[1].coords + corners[2].coords) / 3.0);
+        for (index, centroid) in self.centroids.iter().enumerate() {
             let offset = centroid - contact.point;
             let inside = [first, second, normal]
                 .iter()

@@ -57,10 +57,10 @@ pub struct PoissonSurface {
     pub point_weight: f64,
     /// Removes the vertices whose sample density is below this fraction of
     /// the median sample's, with their triangles (and the vertices left
-    /// without one): the surface the solve
-    /// invents across holes and open borders, far from any sample. Density
-    /// is the number of samples within three to six cells. 0 (the default)
-    /// keeps every vertex, and so a closed surface.
+    /// without one): the surface the solve invents across holes and open
+    /// borders, far from any sample. Density is the number of samples
+    /// within three to six cells. 0 (the default) keeps every vertex, and
+    /// so a closed surface.
     pub density_trim: f64,
 }
 

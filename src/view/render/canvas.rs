@@ -121,30 +121,15 @@ impl Picture {
         if area == 0.0 || !area.is_finite() {
             return;
         }
-        let low_x = corners
-            .iter()
-            .map(|p| p[0])
-            .fold(f32::INFINITY, f32::min)
-            .floor()
-            .max(columns.0 as f32);
-        let high_x = corners
-            .iter()
-            .map(|p| p[0])
-            .fold(f32::NEG_INFINITY, f32::max)
-            .ceil()
-            .min(columns.1 as f32);
-        let low_y = corners
-            .iter()
-            .map(|p| p[1])
-            .fold(f32::INFINITY, f32::min)
-            .floor()
-            .max(0.0);
-        let high_y = corners
-            .iter()
-            .map(|p| p[1])
-            .fold(f32::NEG_INFINITY, f32::max)
-            .ceil()
-            .min(self.height as f32);
+        // The pixel rows and columns of the bounding box, cut to the canvas.
+        let span = |axis: usize, low: f32, high: f32| {
+            let values = corners.map(|p| p[axis]);
+            let least = values.into_iter().fold(f32::INFINITY, f32::min);
+            let most = values.into_iter().fold(f32::NEG_INFINITY, f32::max);
+            (least.floor().max(low), most.ceil().min(high))
+        };
+        let (low_x, high_x) = span(0, columns.0 as f32, columns.1 as f32);
+        let (low_y, high_y) = span(1, 0.0, self.height as f32);
         let edge = |p: [f32; 3], q: [f32; 3], x: f32, y: f32| {
             (q[0] - p[0]) * (y - p[1]) - (q[1] - p[1]) * (x - p[0])
         };

@@ -33,7 +33,7 @@ pub use canvas::Picture;
 
 use crate::cloud::PointCloud;
 use crate::mesh::TriangleMesh;
-use crate::plane::Plane;
+use crate::plane::{Plane, in_plane_axes};
 use crate::view::colors::{NORMAL_RED, PLANE_GREEN};
 use crate::view::footprint::Footprint;
 
@@ -205,13 +205,7 @@ impl Camera {
         let (low, high) = bounds(views.iter().map(|v| v.cloud));
         let centre = (low + high) / 2.0;
         let radius = ((high - low).norm() / 2.0).max(1e-9);
-        let helper = if up_axis.x.abs() < 0.9 {
-            Vector3::x()
-        } else {
-            Vector3::y()
-        };
-        let side = up_axis.cross(&helper).normalize();
-        let depth = up_axis.cross(&side);
+        let [side, depth] = in_plane_axes(&up_axis);
         let eye = centre + (up_axis * 0.75 + side * 0.45 - depth * 0.85).normalize() * radius * 2.6;
         let forward = (centre - eye).normalize();
         let right = forward.cross(&up_axis).normalize();
@@ -296,11 +290,8 @@ fn draw_mesh(picture: &mut Picture, camera: &Camera, mesh: &TriangleMesh, left: 
     let columns = (left, left + camera.centre_x as usize * 2);
     let colors = mesh.vertex_colors();
     for triangle in mesh.triangles() {
-        let world = triangle.map(|c| mesh.vertices()[c as usize].coords.cast::<f64>());
-        let Some(normal) = (world[1] - world[0])
-            .cross(&(world[2] - world[0]))
-            .try_normalize(0.0)
-        else {
+        let world = mesh.corners(*triangle);
+        let Some(normal) = mesh.doubled_normal(*triangle).try_normalize(0.0) else {
             continue;
         };
         let projected = world.map(|p| camera.project(&p));
