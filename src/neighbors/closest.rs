@@ -82,12 +82,10 @@ fn run_minimum(columns: [&[f32]; 3], query: [f32; 3]) -> f32 {
     minimum
 }
 
-/// Reusable buffers of one task's nearest-within queries: the runs of one
-/// block of each width (the own cell's too), since consecutive queries
-/// that need different widths would otherwise gather each block again.
+/// Reusable buffers of one task's nearest-within queries.
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
-    blocks: [Scratch; MAX_BLOCK_RADIUS as usize + 1],
+    blocks: Scratch,
     /// Each run's smallest squared distance, for the tie-break.
     minima: Vec<f32>,
     found: Vec<Neighbor>,
@@ -123,7 +121,7 @@ impl NeighborIndex<'_> {
             Some(key) => key,
             None => {
                 found.clear();
-                self.k_nearest_by_tree(query, None, 1, &mut blocks[0], found);
+                self.k_nearest_by_tree(query, None, 1, blocks, found);
                 found
                     .first()
                     .map(|neighbor| key_of(neighbor.squared_distance, neighbor.index))
@@ -145,23 +143,22 @@ impl NeighborIndex<'_> {
         &self,
         query: [f32; 3],
         threshold: f32,
-        blocks: &mut [Scratch; MAX_BLOCK_RADIUS as usize + 1],
+        blocks: &mut Scratch,
         minima: &mut Vec<f32>,
     ) -> Option<Option<u64>> {
         let cell = self.grid.cell_of(query);
         let [xs, ys, zs] = self.grid.columns();
         let ids = self.grid.ids();
-        for (block, scratch) in (0..=MAX_BLOCK_RADIUS).zip(blocks.iter_mut()) {
-            scratch.gather_runs(&self.grid, cell, block);
+        for block in 0..=MAX_BLOCK_RADIUS {
+            let runs = blocks.gather_runs(&self.grid, cell, block);
             let nearest = simd::dispatch(BlockMinimum {
                 columns: [xs, ys, zs],
-                runs: &scratch.runs,
+                runs,
                 query,
                 minima,
             });
             let best = (nearest <= threshold).then(|| {
-                let lowest = scratch
-                    .runs
+                let lowest = runs
                     .iter()
                     .zip(minima.iter())
                     .filter(|&(_, &minimum)| minimum == nearest)

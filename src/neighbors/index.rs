@@ -20,6 +20,7 @@ use crate::neighbors::ranking::{Layer, Scratch, finish_radius, neighbor_of, push
 use crate::neighbors::scale::typical_kth_distance;
 use crate::neighbors::search::{inside_distance, squared_limit};
 use crate::neighbors::tree::NeighbourTree;
+use crate::neighbors::wide::Wide;
 
 /// Cell size of the grid, in typical distances to the 16th neighbour: a
 /// query's 3 x 3 x 3 block then usually settles k up to a few dozen.
@@ -30,6 +31,10 @@ const CELLS_PER_DISTANCE: f64 = 2.0;
 
 /// The widest block a k-nearest query tries before the k-d tree.
 pub(super) const MAX_BLOCK_RADIUS: u64 = 3;
+
+/// The previous query's squared reach times this is the first threshold a
+/// k-nearest query tries: about 1.7 k candidates on a surface.
+const REACH_MARGIN: f32 = 1.7;
 
 /// Relative margin of the k-d tree's ball over its k-th distance.
 const TREE_MARGIN: f32 = 1e-5;
@@ -276,19 +281,28 @@ impl<'a> NeighborIndex<'a> {
             // Only the points surely nearer than every point outside the
             // block can settle the query: k of them settle it, and the rest
             // of the block is never ranked (most of it, as the ball inside
-            // a block is a fraction of its volume).
+            // a block is a fraction of its volume). The previous query's
+            // reach, a little widened, is tried first: when k points are
+            // within it, they are the k nearest, and far fewer are ranked.
             let covers = self.grid.block_covers_grid(cell, radius);
             let limit = if covers {
                 f32::INFINITY
             } else {
                 squared_limit(inside_distance(query, &self.grid.block_faces(cell, radius)).max(0.0))
             };
-            scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, limit);
-            let keys = &mut scratch.keys;
-            if keys.len() >= k {
-                select_nearest(keys, k);
-                found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
-                return true;
+            let guess = scratch
+                .reach
+                .map(|reach| reach * REACH_MARGIN)
+                .filter(|&guess| guess < limit);
+            for threshold in guess.into_iter().chain([limit]) {
+                scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, threshold);
+                let keys = &mut scratch.keys;
+                if keys.len() >= k {
+                    select_nearest(keys, k);
+                    found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
+                    scratch.reach = Some(found[found.len() - 1].squared_distance);
+                    return true;
+                }
             }
             if covers {
                 break;
@@ -348,10 +362,12 @@ impl<'a> NeighborIndex<'a> {
         keys.clear();
         for neighbor in answer {
             let position = neighbor.item as usize;
+            // One point at a time: the scalar loop.
             push_keys(
+                Wide::new(false),
                 Layer::fine(&self.grid),
                 query,
-                position..position + 1,
+                &[position..position + 1],
                 skip,
                 f32::INFINITY,
                 keys,

@@ -4,6 +4,7 @@
 
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::lists::Neighbor;
+use crate::neighbors::wide::Wide;
 
 /// A grid to search and how its points' ids lead to cloud indices: the
 /// index's own grid (ids are indices), or a coarsening of it (ids are
@@ -22,28 +23,26 @@ impl<'g> Layer<'g> {
 }
 
 /// The sort keys (squared distance above index) of the points at positions
-/// `run` of `layer` whose squared distance from `query` is `<= threshold`,
-/// skipping the point `skip`.
+/// `runs` of `layer` whose squared distance from `query` is `<= threshold`,
+/// skipping the point `skip`, measured with `wide`'s loops.
 #[inline(always)]
 pub(crate) fn push_keys(
+    wide: Wide,
     layer: Layer<'_>,
     query: [f32; 3],
-    run: std::ops::Range<usize>,
+    runs: &[std::ops::Range<usize>],
     skip: Option<u32>,
     threshold: f32,
     keys: &mut Vec<u64>,
 ) {
-    let [xs, ys, zs] = layer.grid.columns();
-    let ids = &layer.grid.ids()[run.clone()];
-    for (offset, &id) in ids.iter().enumerate() {
-        let at = run.start + offset;
-        let [dx, dy, dz] = [xs[at] - query[0], ys[at] - query[1], zs[at] - query[2]];
-        let squared = (dx * dx + dy * dy) + dz * dz;
+    let ids = layer.grid.ids();
+    wide.for_each_within(layer.grid.columns(), runs, query, threshold, |at, squared| {
+        let id = ids[at];
         let index = layer.through.map_or(id, |through| through[id as usize]);
-        if squared <= threshold && Some(index) != skip {
+        if Some(index) != skip {
             keys.push(key_of(squared, index));
         }
-    }
+    });
 }
 
 /// The `keys` within `radius`, at most `max` of them, nearest first, into
@@ -56,9 +55,17 @@ pub(crate) fn finish_radius(keys: &mut Vec<u64>, radius: f64, max: Option<usize>
     found.extend(keys[..kept].iter().map(|&key| neighbor_of(key)));
 }
 
+/// Up to this many keys are sorted whole rather than selected from first:
+/// the standard library sorts so few with a branch-free network.
+const WHOLE_SORT: usize = 32;
+
 /// The first `count` of `keys` made the smallest, in ascending order.
 pub(crate) fn select_nearest(keys: &mut [u64], count: usize) {
     if count == 0 {
+        return;
+    }
+    if keys.len() <= WHOLE_SORT {
+        keys.sort_unstable();
         return;
     }
     if count < keys.len() {
@@ -83,15 +90,42 @@ pub(crate) fn neighbor_of(key: u64) -> Neighbor {
     }
 }
 
-/// Reusable buffers of one task, and the runs of the last block gathered
-/// (known by its grid's address, cell and radius): queries in grid order
-/// come cell by cell, so most reuse their cell's.
-#[derive(Default)]
+/// Widths of block whose runs [`Scratch`] keeps apart (0 to 3 cells around
+/// the own; wider blocks share the last).
+const KEPT_WIDTHS: usize = 4;
+
+/// Reusable buffers of one task: the runs of the last block gathered of
+/// each width (known by its grid's address, cell and radius), since queries
+/// in grid order come cell by cell and most reuse their cell's, and
+/// consecutive queries that need different widths would otherwise gather
+/// each block again; and the last k-nearest query's reach, a guess at the
+/// next one's.
 pub(crate) struct Scratch {
     pub(crate) keys: Vec<u64>,
+    blocks: [BlockRuns; KEPT_WIDTHS],
+    /// The squared distance of the last k-nearest query's k-th neighbour.
+    pub(crate) reach: Option<f32>,
+    pub(crate) wide: Wide,
+}
+
+/// The runs of grid positions of one block, and the row cursors that found
+/// them.
+#[derive(Default)]
+struct BlockRuns {
     cursors: Vec<Option<usize>>,
-    pub(crate) runs: Vec<std::ops::Range<usize>>,
-    runs_of: Option<(usize, [u64; 3], u64)>,
+    runs: Vec<std::ops::Range<usize>>,
+    of: Option<(usize, [u64; 3], u64)>,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            keys: Vec::new(),
+            blocks: Default::default(),
+            reach: None,
+            wide: Wide::new(true),
+        }
+    }
 }
 
 impl Scratch {
@@ -108,46 +142,63 @@ impl Scratch {
         skip: Option<u32>,
         threshold: f32,
     ) {
-        self.gather_runs(layer.grid, cell, block);
+        let wide = self.wide;
+        let runs = gather_runs(&mut self.blocks, layer.grid, cell, block);
         self.keys.clear();
-        for run in &self.runs {
-            push_keys(layer, query, run.clone(), skip, threshold, &mut self.keys);
-        }
+        push_keys(wide, layer, query, runs, skip, threshold, &mut self.keys);
     }
 
     /// The runs of grid positions of the block within `radius` cells of
-    /// `cell`, into `self.runs` (kept when they are that block's already).
-    pub(crate) fn gather_runs(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) {
-        let block = (std::ptr::from_ref(grid) as usize, cell, radius);
-        if self.runs_of == Some(block) {
-            return;
-        }
-        // Each row's cursor may stay where the last block left it when this
-        // block is of the same grid and width and its cell comes later in
-        // key order: every row then starts at a key no lower than before
-        // (a later cell is later in z, or in y at the same z, or in x at
-        // the same row), and the cursors only move forward. Queries in
-        // cell order so find their rows in a step or two.
-        let forward = self.runs_of.is_some_and(|(last_grid, last_cell, last_radius)| {
-            last_grid == block.0 && last_radius == radius && row_major(last_cell) <= row_major(cell)
-        });
-        self.runs_of = Some(block);
-        // A block wider than the grid holds all of it: no wider one is needed
-        // (a cloud of one repeated point has cells far smaller than any radius).
-        let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
-        let side = (2 * radius + 1) as usize;
-        if !forward {
-            self.cursors.clear();
-            self.cursors.resize(side * side, None);
-        }
-        self.runs.clear();
-        let runs = &mut self.runs;
-        grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
-            if !run.is_empty() {
-                runs.push(run);
-            }
-        });
+    /// `cell` (kept when they are that block's already).
+    pub(crate) fn gather_runs(
+        &mut self,
+        grid: &NeighborGrid,
+        cell: [u64; 3],
+        radius: u64,
+    ) -> &[std::ops::Range<usize>] {
+        gather_runs(&mut self.blocks, grid, cell, radius)
     }
+}
+
+/// [`Scratch::gather_runs`] with the blocks apart from the rest of the
+/// scratch.
+fn gather_runs<'s>(
+    blocks: &'s mut [BlockRuns; KEPT_WIDTHS],
+    grid: &NeighborGrid,
+    cell: [u64; 3],
+    radius: u64,
+) -> &'s [std::ops::Range<usize>] {
+    let kept = &mut blocks[(radius as usize).min(KEPT_WIDTHS - 1)];
+    let block = (std::ptr::from_ref(grid) as usize, cell, radius);
+    if kept.of == Some(block) {
+        return &kept.runs;
+    }
+    // Each row's cursor may stay where the last block left it when this
+    // block is of the same grid and width and its cell comes later in key
+    // order: every row then starts at a key no lower than before (a later
+    // cell is later in z, or in y at the same z, or in x at the same row),
+    // and the cursors only move forward. Queries in cell order so find
+    // their rows in a step or two.
+    let forward = kept.of.is_some_and(|(last_grid, last_cell, last_radius)| {
+        last_grid == block.0 && last_radius == radius && row_major(last_cell) <= row_major(cell)
+    });
+    kept.of = Some(block);
+    // A block wider than the grid holds all of it: no wider one is needed
+    // (a cloud of one repeated point has cells far smaller than any radius).
+    let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
+    let side = (2 * radius + 1) as usize;
+    if !forward {
+        kept.cursors.clear();
+        kept.cursors.resize(side * side, None);
+    }
+    kept.runs.clear();
+    let runs = &mut kept.runs;
+    grid.for_each_block_run(cell, radius, &mut kept.cursors, |run| {
+        if !run.is_empty() {
+            runs.push(run);
+        }
+    });
+    &kept.runs
 }
 
 /// The order of cells by key, row-major with x fastest: z, then y, then x.

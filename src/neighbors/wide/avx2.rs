@@ -87,6 +87,47 @@ pub(super) fn within(
     kept
 }
 
+/// [`super::Wide::for_each_within`], compiled for AVX2 as one function
+/// (the caller is not).
+#[inline(always)]
+pub(super) fn for_each_within(
+    avx2: V3,
+    [xs, ys, zs]: [&[f32]; 3],
+    runs: &[std::ops::Range<usize>],
+    query: [f32; 3],
+    threshold: f32,
+    mut kept: impl FnMut(usize, f32),
+) {
+    avx2.vectorize(
+        #[inline(always)]
+        || {
+            let [qx, qy, qz] = query.map(|value| avx2.avx._mm256_set1_ps(value));
+            let limit = avx2.avx._mm256_set1_ps(threshold);
+            for run in runs {
+                for at in run.clone().step_by(HALF_LANES) {
+                    let dx = avx2.avx._mm256_sub_ps(load(xs, at), qx);
+                    let dy = avx2.avx._mm256_sub_ps(load(ys, at), qy);
+                    let dz = avx2.avx._mm256_sub_ps(load(zs, at), qz);
+                    let squared = avx2.avx._mm256_add_ps(
+                        avx2.avx
+                            ._mm256_add_ps(avx2.avx._mm256_mul_ps(dx, dx), avx2.avx._mm256_mul_ps(dy, dy)),
+                        avx2.avx._mm256_mul_ps(dz, dz),
+                    );
+                    let mut inside = lanes_within(avx2, squared, limit, run.end - at);
+                    if inside != 0 {
+                        let lanes: [f32; HALF_LANES] = pulp::cast(squared);
+                        while inside != 0 {
+                            let lane = inside.trailing_zeros() as usize;
+                            kept(at + lane, lanes[lane]);
+                            inside &= inside - 1;
+                        }
+                    }
+                }
+            }
+        },
+    );
+}
+
 /// [`super::Wide::split_within`].
 #[inline(always)]
 pub(super) fn split_within(

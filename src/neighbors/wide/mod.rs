@@ -85,6 +85,39 @@ impl Wide {
         kept
     }
 
+    /// Calls `kept(position, squared)`, in order, for each position of the
+    /// `runs` whose point of the columns `xs`, `ys`, `zs` (which go on at
+    /// least [`LANES`] values past every run) is within `threshold` of
+    /// `query`: the same squared distances as [`Wide::within`], for callers
+    /// that need to know which points they are. AVX2 wherever this CPU has
+    /// it (an AVX-512 machine too: the kept lanes are visited one by one, so
+    /// the wider compare would gain little), entered once for all the runs.
+    #[inline(always)]
+    pub(crate) fn for_each_within(
+        self,
+        columns: [&[f32]; 3],
+        runs: &[std::ops::Range<usize>],
+        query: [f32; 3],
+        threshold: f32,
+        kept: impl FnMut(usize, f32),
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = self.avx2 {
+            return avx2::for_each_within(avx2, columns, runs, query, threshold, kept);
+        }
+        let mut kept = kept;
+        let [xs, ys, zs] = columns;
+        for at in runs.iter().flat_map(Clone::clone) {
+            let dx = xs[at] - query[0];
+            let dy = ys[at] - query[1];
+            let dz = zs[at] - query[2];
+            let squared = dx * dx + dy * dy + dz * dz;
+            if squared <= threshold {
+                kept(at, squared);
+            }
+        }
+    }
+
     /// Moves the first `len` values of `values` that are `<= lower` to its
     /// front and appends those above `lower` and `<= upper` to the front of
     /// `edge`, both in order; returns how many of each. `values` goes on at
@@ -203,6 +236,14 @@ mod tests {
                 }
                 let bits = |values: &[f32]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                 prop_assert_eq!(bits(&near_vector[..kept_vector]), bits(&near_scalar[..kept_scalar]));
+                // Runs that start and end anywhere, as a block's rows do.
+                let runs = [0..1, 3..xs.len() - LANES - 3, 5..5, 7..xs.len() - LANES];
+                let visited = |wide: Wide| {
+                    let mut kept = Vec::new();
+                    wide.for_each_within([&xs, &ys, &zs], &runs, query, threshold, |at, squared| kept.push((at, squared.to_bits())));
+                    kept
+                };
+                prop_assert_eq!(visited(vector), visited(scalar));
                 let len = xs.len() - 3;
                 let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
                 for values in [&xs[..], &xs[..len]] {
