@@ -367,7 +367,7 @@ impl<'a> NeighborIndex<'a> {
                 Wide::new(false),
                 Layer::fine(&self.grid),
                 query,
-                &[position..position + 1],
+                std::slice::from_ref(&(position..position + 1)),
                 skip,
                 f32::INFINITY,
                 keys,
