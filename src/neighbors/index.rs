@@ -312,8 +312,11 @@ impl<'a> NeighborIndex<'a> {
     }
 
     /// The `k` nearest of `query` (skipping the point `skip`) from the k-d
-    /// tree: its k-th distance, then every point within it, so that ties are
-    /// broken by index as on the grid.
+    /// tree: its nearest one beyond the k wanted too, and when that one is
+    /// clearly farther (far above any difference in rounding between the
+    /// tree's distances and the grid's), the k are known and only measured
+    /// again; otherwise every point within the k-th distance, so that ties
+    /// are broken by index as on the grid.
     pub(super) fn k_nearest_by_tree(
         &self,
         query: [f32; 3],
@@ -323,16 +326,39 @@ impl<'a> NeighborIndex<'a> {
         found: &mut Vec<Neighbor>,
     ) {
         let tree = self.tree();
-        let wanted = NonZeroUsize::new(k + usize::from(skip.is_some())).expect("k > 0");
+        let wanted = k + usize::from(skip.is_some());
         let nearest = tree
             .query(&query)
-            .nearest_n::<SquaredEuclidean<f32>>(wanted)
+            .nearest_n::<SquaredEuclidean<f32>>(NonZeroUsize::new(wanted + 1).expect("k > 0"))
             .execute();
-        let reach = nearest.last().map_or(0.0, |neighbor| neighbor.distance);
-        self.keys_in_tree_ball(query, skip, reach, &mut scratch.keys);
-        let k = k.min(scratch.keys.len());
-        select_nearest(&mut scratch.keys, k);
-        found.extend(scratch.keys[..k].iter().map(|&key| neighbor_of(key)));
+        let keys = &mut scratch.keys;
+        if let [inner @ .., beyond] = &nearest[..]
+            && inner.len() == wanted
+            && inner[wanted - 1].distance * (1.0 + TREE_MARGIN) < beyond.distance
+        {
+            keys.clear();
+            for neighbor in inner {
+                let position = neighbor.item as usize;
+                // One point at a time: the scalar loop.
+                push_keys(
+                    Wide::new(false),
+                    Layer::fine(&self.grid),
+                    query,
+                    std::slice::from_ref(&(position..position + 1)),
+                    skip,
+                    f32::INFINITY,
+                    keys,
+                );
+            }
+        } else {
+            let reach = nearest[..wanted.min(nearest.len())]
+                .last()
+                .map_or(0.0, |neighbor| neighbor.distance);
+            self.keys_in_tree_ball(query, skip, reach, keys);
+        }
+        let k = k.min(keys.len());
+        select_nearest(keys, k);
+        found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
     }
 
     /// The tree over the grid's points (items are grid positions), built
@@ -420,4 +446,50 @@ impl<'a> NeighborIndex<'a> {
 /// margin far above the rounding of the cell assignment.
 pub(super) fn radius_span(grid: &NeighborGrid, radius: f64) -> u64 {
     (radius / grid.cell_size * (1.0 + 1e-5)).min(f64::from(u32::MAX)) as u64 + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::neighbors::ranking::key_of;
+
+    proptest! {
+        #[test]
+        fn the_trees_k_nearest_are_the_brute_force(
+            // Whole coordinates tie at the k-th distance, so that both the
+            // shortcut and the ball around the k-th are taken.
+            points in prop_oneof![
+                prop::collection::vec(prop::array::uniform3(-10.0f32..10.0), 2..200),
+                prop::collection::vec(prop::array::uniform3((-3i32..3).prop_map(|v| v as f32)), 2..200),
+            ],
+            k in 1usize..24,
+            excluded in any::<bool>(),
+        ) {
+            let cloud = PointCloud::from(points);
+            let index = NeighborIndex::new(&cloud).unwrap();
+            let ids = index.grid.ids();
+            let k = k.min(index.len() - 1);
+            let mut scratch = Scratch::default();
+            let mut found = Vec::new();
+            for position in 0..index.len() {
+                let query = index.grid_point(position);
+                let skip = excluded.then_some(ids[position]);
+                found.clear();
+                index.k_nearest_by_tree(query, skip, k, &mut scratch, &mut found);
+                let mut keys: Vec<u64> = (0..index.len())
+                    .filter(|&other| Some(ids[other]) != skip)
+                    .map(|other| {
+                        let point = index.grid_point(other);
+                        let [dx, dy, dz] = [0, 1, 2].map(|axis| point[axis] - query[axis]);
+                        key_of((dx * dx + dy * dy) + dz * dz, ids[other])
+                    })
+                    .collect();
+                keys.sort_unstable();
+                let expected: Vec<Neighbor> = keys[..k].iter().map(|&key| neighbor_of(key)).collect();
+                prop_assert_eq!(&found, &expected, "position {}", position);
+            }
+        }
+    }
 }
