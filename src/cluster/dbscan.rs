@@ -95,7 +95,14 @@ impl PointCloud {
             radius: dbscan.max_distance,
             max_neighbors: None,
         };
-        let core = index.map_each(around, QuerySelf::Included, |_, neighbors| {
+        // A point is core when its nearest `min_points` within the radius
+        // are all there: the hybrid search settles that from the nearest
+        // cells, without ranking the whole ball.
+        let nearest = Neighborhood::Within {
+            radius: dbscan.max_distance,
+            max_neighbors: Some(dbscan.min_points),
+        };
+        let core = index.map_each(nearest, QuerySelf::Included, |_, neighbors| {
             neighbors.len() >= dbscan.min_points
         })?;
         // Union by lowest index: every link hangs the larger root under the

@@ -7,7 +7,8 @@
 //! The layers, each using only those below it:
 //! - [`index`]: the public index. Gathers the runs of a block of cells per
 //!   query cell, ranks candidates ([`ranking`]) by (squared distance, index)
-//!   packed in a `u64`, widens the block or asks the tree when the block
+//!   packed in a `u64` (for k nearest, first only those within the previous
+//!   query's reach), widens the block or asks the tree when the block
 //!   cannot settle; [`lists`] holds what it returns, `hybrid` its hybrid
 //!   query on the nearest cells first, `closest` its nearest-within query
 //!   for points outside the cloud (registration's correspondences).
@@ -20,7 +21,8 @@
 //!   into coordinate columns; [`scale`] estimates its cell size.
 //! - [`candidates`], [`nearest`], [`wide`]: a block's points packed into
 //!   padded columns, the k + 1 smallest distances selected without sorting,
-//!   and the vectorised loops (AVX-512 with a scalar twin) under both.
+//!   and the vectorised loops (AVX-512 or AVX2, with a scalar twin) under
+//!   both and under the index's ranking.
 //! - [`slots`]: where the parallel tasks record their answers; [`tree`]: the
 //!   `kiddo` fallback; [`centred`]: the coordinates every layer measures.
 //!
