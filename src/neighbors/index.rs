@@ -337,19 +337,7 @@ impl<'a> NeighborIndex<'a> {
             && inner[wanted - 1].distance * (1.0 + TREE_MARGIN) < beyond.distance
         {
             keys.clear();
-            for neighbor in inner {
-                let position = neighbor.item as usize;
-                // One point at a time: the scalar loop.
-                push_keys(
-                    Wide::new(false),
-                    Layer::fine(&self.grid),
-                    query,
-                    std::slice::from_ref(&(position..position + 1)),
-                    skip,
-                    f32::INFINITY,
-                    keys,
-                );
-            }
+            self.push_point_keys(query, inner.iter().map(|neighbor| neighbor.item), skip, keys);
         } else {
             let reach = nearest[..wanted.min(nearest.len())]
                 .last()
@@ -386,11 +374,24 @@ impl<'a> NeighborIndex<'a> {
             .unsorted()
             .execute();
         keys.clear();
-        for neighbor in answer {
-            let position = neighbor.item as usize;
-            // One point at a time: the scalar loop.
+        self.push_point_keys(query, answer.iter().map(|neighbor| neighbor.item), skip, keys);
+    }
+
+    /// The sort keys of the points at grid `positions` (the tree's items),
+    /// measured from `query` as on the grid, skipping `skip`, onto `keys`.
+    fn push_point_keys(
+        &self,
+        query: [f32; 3],
+        positions: impl Iterator<Item = u32>,
+        skip: Option<u32>,
+        keys: &mut Vec<u64>,
+    ) {
+        // One point at a time: the scalar loop.
+        let scalar = Wide::new(false);
+        for position in positions {
+            let position = position as usize;
             push_keys(
-                Wide::new(false),
+                scalar,
                 Layer::fine(&self.grid),
                 query,
                 std::slice::from_ref(&(position..position + 1)),

@@ -58,6 +58,20 @@ fn pack(avx2: V3, block: __m256, mask: u32, out: &mut [f32]) {
     out[..HALF_LANES].copy_from_slice(&pulp::cast::<_, [f32; HALF_LANES]>(packed));
 }
 
+/// The squared distances `(dx² + dy²) + dz²` from the broadcast `query`
+/// to the eight points of the columns from `at` (which have them).
+#[inline(always)]
+fn squared_distances(avx2: V3, [xs, ys, zs]: [&[f32]; 3], at: usize, [qx, qy, qz]: [__m256; 3]) -> __m256 {
+    let dx = avx2.avx._mm256_sub_ps(load(xs, at), qx);
+    let dy = avx2.avx._mm256_sub_ps(load(ys, at), qy);
+    let dz = avx2.avx._mm256_sub_ps(load(zs, at), qz);
+    avx2.avx._mm256_add_ps(
+        avx2.avx
+            ._mm256_add_ps(avx2.avx._mm256_mul_ps(dx, dx), avx2.avx._mm256_mul_ps(dy, dy)),
+        avx2.avx._mm256_mul_ps(dz, dz),
+    )
+}
+
 /// [`super::Wide::within`].
 #[inline(always)]
 pub(super) fn within(
@@ -68,18 +82,11 @@ pub(super) fn within(
     threshold: f32,
     near: &mut [f32],
 ) -> usize {
-    let [qx, qy, qz] = query.map(|value| avx2.avx._mm256_set1_ps(value));
+    let query = query.map(|value| avx2.avx._mm256_set1_ps(value));
     let limit = avx2.avx._mm256_set1_ps(threshold);
     let mut kept = 0;
     for at in (0..count).step_by(HALF_LANES) {
-        let dx = avx2.avx._mm256_sub_ps(load(xs, at), qx);
-        let dy = avx2.avx._mm256_sub_ps(load(ys, at), qy);
-        let dz = avx2.avx._mm256_sub_ps(load(zs, at), qz);
-        let squared = avx2.avx._mm256_add_ps(
-            avx2.avx
-                ._mm256_add_ps(avx2.avx._mm256_mul_ps(dx, dx), avx2.avx._mm256_mul_ps(dy, dy)),
-            avx2.avx._mm256_mul_ps(dz, dz),
-        );
+        let squared = squared_distances(avx2, [xs, ys, zs], at, query);
         let inside = lanes_within(avx2, squared, limit, count - at);
         pack(avx2, squared, inside, &mut near[kept..]);
         kept += inside.count_ones() as usize;
@@ -101,18 +108,11 @@ pub(super) fn for_each_within(
     avx2.vectorize(
         #[inline(always)]
         || {
-            let [qx, qy, qz] = query.map(|value| avx2.avx._mm256_set1_ps(value));
+            let query = query.map(|value| avx2.avx._mm256_set1_ps(value));
             let limit = avx2.avx._mm256_set1_ps(threshold);
             for run in runs {
                 for at in run.clone().step_by(HALF_LANES) {
-                    let dx = avx2.avx._mm256_sub_ps(load(xs, at), qx);
-                    let dy = avx2.avx._mm256_sub_ps(load(ys, at), qy);
-                    let dz = avx2.avx._mm256_sub_ps(load(zs, at), qz);
-                    let squared = avx2.avx._mm256_add_ps(
-                        avx2.avx
-                            ._mm256_add_ps(avx2.avx._mm256_mul_ps(dx, dx), avx2.avx._mm256_mul_ps(dy, dy)),
-                        avx2.avx._mm256_mul_ps(dz, dz),
-                    );
+                    let squared = squared_distances(avx2, [xs, ys, zs], at, query);
                     let mut inside = lanes_within(avx2, squared, limit, run.end - at);
                     if inside != 0 {
                         let lanes: [f32; HALF_LANES] = pulp::cast(squared);
