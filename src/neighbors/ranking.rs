@@ -105,7 +105,8 @@ pub(crate) struct Scratch {
     blocks: [BlockRuns; KEPT_WIDTHS],
     /// The squared distance of the last k-nearest query's k-th neighbour.
     pub(crate) reach: Option<f32>,
-    pub(crate) wide: Wide,
+    /// The loops the candidates are measured with.
+    wide: Wide,
 }
 
 /// The runs of grid positions of one block, and the row cursors that found
@@ -143,7 +144,7 @@ impl Scratch {
         threshold: f32,
     ) {
         let wide = self.wide;
-        let runs = gather_runs(&mut self.blocks, layer.grid, cell, block);
+        let runs = self.blocks[width_slot(block)].gather(layer.grid, cell, block);
         self.keys.clear();
         push_keys(wide, layer, query, runs, skip, threshold, &mut self.keys);
     }
@@ -156,49 +157,51 @@ impl Scratch {
         cell: [u64; 3],
         radius: u64,
     ) -> &[std::ops::Range<usize>] {
-        gather_runs(&mut self.blocks, grid, cell, radius)
+        self.blocks[width_slot(radius)].gather(grid, cell, radius)
     }
 }
 
-/// [`Scratch::gather_runs`] with the blocks apart from the rest of the
-/// scratch.
-fn gather_runs<'s>(
-    blocks: &'s mut [BlockRuns; KEPT_WIDTHS],
-    grid: &NeighborGrid,
-    cell: [u64; 3],
-    radius: u64,
-) -> &'s [std::ops::Range<usize>] {
-    let kept = &mut blocks[(radius as usize).min(KEPT_WIDTHS - 1)];
-    let block = (std::ptr::from_ref(grid) as usize, cell, radius);
-    if kept.of == Some(block) {
-        return &kept.runs;
-    }
-    // Each row's cursor may stay where the last block left it when this
-    // block is of the same grid and width and its cell comes later in key
-    // order: every row then starts at a key no lower than before (a later
-    // cell is later in z, or in y at the same z, or in x at the same row),
-    // and the cursors only move forward. Queries in cell order so find
-    // their rows in a step or two.
-    let forward = kept.of.is_some_and(|(last_grid, last_cell, last_radius)| {
-        last_grid == block.0 && last_radius == radius && row_major(last_cell) <= row_major(cell)
-    });
-    kept.of = Some(block);
-    // A block wider than the grid holds all of it: no wider one is needed
-    // (a cloud of one repeated point has cells far smaller than any radius).
-    let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
-    let side = (2 * radius + 1) as usize;
-    if !forward {
-        kept.cursors.clear();
-        kept.cursors.resize(side * side, None);
-    }
-    kept.runs.clear();
-    let runs = &mut kept.runs;
-    grid.for_each_block_run(cell, radius, &mut kept.cursors, |run| {
-        if !run.is_empty() {
-            runs.push(run);
+/// Which of [`Scratch`]'s kept blocks a block within `radius` cells uses.
+fn width_slot(radius: u64) -> usize {
+    (radius as usize).min(KEPT_WIDTHS - 1)
+}
+
+impl BlockRuns {
+    /// The runs of grid positions of the block within `radius` cells of
+    /// `cell` (kept when they are this one's already).
+    fn gather(&mut self, grid: &NeighborGrid, cell: [u64; 3], radius: u64) -> &[std::ops::Range<usize>] {
+        let block = (std::ptr::from_ref(grid) as usize, cell, radius);
+        if self.of == Some(block) {
+            return &self.runs;
         }
-    });
-    &kept.runs
+        // Each row's cursor may stay where the last block left it when this
+        // block is of the same grid and width and its cell comes later in
+        // key order: every row then starts at a key no lower than before (a
+        // later cell is later in z, or in y at the same z, or in x at the
+        // same row), and the cursors only move forward. Queries in cell
+        // order so find their rows in a step or two.
+        let forward = self.of.is_some_and(|(last_grid, last_cell, last_radius)| {
+            last_grid == block.0 && last_radius == radius && row_major(last_cell) <= row_major(cell)
+        });
+        self.of = Some(block);
+        // A block wider than the grid holds all of it: no wider one is
+        // needed (a cloud of one repeated point has cells far smaller than
+        // any radius).
+        let radius = radius.min(grid.dims.into_iter().max().unwrap_or(1));
+        let side = (2 * radius + 1) as usize;
+        if !forward {
+            self.cursors.clear();
+            self.cursors.resize(side * side, None);
+        }
+        self.runs.clear();
+        let runs = &mut self.runs;
+        grid.for_each_block_run(cell, radius, &mut self.cursors, |run| {
+            if !run.is_empty() {
+                runs.push(run);
+            }
+        });
+        &self.runs
+    }
 }
 
 /// The order of cells by key, row-major with x fastest: z, then y, then x.
