@@ -238,7 +238,7 @@ fn minimal_over_faces(hull: &ConvexHull) -> Option<Matrix3<f64>> {
     let vertices = hull.vertices();
     let edges = edges_with_faces(hull.triangles());
     let neighbours = vertex_neighbours(vertices.len(), &edges);
-    let candidates = parallel::map_collect(&directions, |&face| {
+    let candidates = parallel::map_each(&directions, |&face| {
         let normal = normals[face];
         let top = normal.dot(&vertices[hull.triangles()[face][0] as usize].coords);
         let start = hull.triangles()[face][0] as usize;

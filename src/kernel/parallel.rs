@@ -105,6 +105,28 @@ where
     }
 }
 
+/// `items.map(f)` collected into a vector, in order, for items that are
+/// each a sizeable piece of work (a slab of a grid, a candidate box):
+/// every item may run on its own thread, where [`map_collect`] keeps
+/// thousands of cheap items together.
+pub(crate) fn map_each<T, R, F>(items: &[T], f: F) -> Vec<R>
+where
+    T: Sync,
+    R: Send,
+    F: Fn(&T) -> R + Sync + Send,
+{
+    #[cfg(feature = "rayon")]
+    {
+        let mut out = Vec::new();
+        items.par_iter().map(f).collect_into_vec(&mut out);
+        out
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        items.iter().map(f).collect()
+    }
+}
+
 /// `items.map(f)` collected into a vector, in order, written in place.
 pub(crate) fn map_collect<T, R, F>(items: &[T], f: F) -> Vec<R>
 where

@@ -10,6 +10,7 @@ mod domain;
 mod field;
 mod multigrid;
 mod screening;
+mod smoothing;
 mod tetrahedra;
 mod trim;
 

@@ -11,7 +11,8 @@
 use super::domain::{Domain, Grid, Samples};
 use super::field;
 use super::screening::Screening;
-use crate::kernel::parallel;
+use super::smoothing::SmoothingDiagonal;
+use crate::kernel::{fill, parallel};
 
 /// Jacobi's damping, the smoothing optimum for the 7-point Laplacian.
 const DAMPING: f32 = 6.0 / 7.0;
@@ -35,9 +36,7 @@ const MAX_ITERATIONS: usize = 30;
 struct Level {
     side: usize,
     laplacian: f32,
-    /// The damping over each node's smoothing diagonal: the Laplacian's
-    /// diagonal entry plus the screening's row sum.
-    diagonal: Vec<f32>,
+    diagonal: SmoothingDiagonal,
     screening: Screening,
     x: Vec<f32>,
     b: Vec<f32>,
@@ -49,17 +48,15 @@ impl Level {
         let len = side * side * side;
         let laplacian = 1.0 / (1u32 << (2 * shift)) as f32;
         let screening = Screening::assemble(samples, shift, side, point_weight);
-        let mut diagonal = vec![6.0 * laplacian; len];
-        screening.add_row_sums(&mut diagonal);
-        diagonal.iter_mut().for_each(|d| *d = DAMPING / *d);
+        let diagonal = SmoothingDiagonal::new(&screening, 6.0 * laplacian, DAMPING, side);
         Level {
             side,
             laplacian,
             diagonal,
             screening,
-            x: vec![0.0; len],
-            b: vec![0.0; len],
-            scratch: vec![0.0; len],
+            x: zeroed(len),
+            b: zeroed(len),
+            scratch: zeroed(len),
         }
     }
 
@@ -118,13 +115,7 @@ impl Level {
     /// itself (zero on the faces): the same values as [`Level::smooth`]
     /// without applying the operator.
     fn smooth_from_zero(&mut self) {
-        let (b, diagonal) = (&self.b, &self.diagonal);
-        parallel::map_chunks_mut(&mut self.x, |chunk, values| {
-            let start = chunk * parallel::CHUNK_LEN;
-            for (offset, value) in values.iter_mut().enumerate() {
-                *value = b[start + offset] * diagonal[start + offset];
-            }
-        });
+        self.diagonal.scale_into(&self.b, &mut self.x);
     }
 
     /// One damped Jacobi sweep, `x + D (b - A x)` with `D` the damped
@@ -135,19 +126,22 @@ impl Level {
         let mut next = std::mem::take(&mut self.scratch);
         let (x, b, diagonal) = (&self.x, &self.b, &self.diagonal);
         self.laplacian_into(x, &mut next, |first, values| {
-            let end = first + values.len();
-            let parts = x[first..end]
-                .iter()
-                .zip(&diagonal[first..end])
-                .zip(&b[first..end]);
-            for (value, ((x, d), b)) in values.iter_mut().zip(parts) {
-                *value = x + d * (*value + b);
-            }
+            diagonal.update_row(first, values, x, b)
         });
-        self.screening.subtract_product(x, &mut next, Some(diagonal));
+        self.screening
+            .subtract_product(x, &mut next, Some(diagonal.block_values()));
         clear_faces(&mut next, self.side);
         self.scratch = std::mem::replace(&mut self.x, next);
     }
+}
+
+/// A grid of `len` zeros, written in parallel. The kernel maps a fresh
+/// allocation's pages at their first write, a fault each, which costs
+/// more than the write: here the faults are spread over the threads,
+/// where the divergence's serial scatter would take them one at a time,
+/// and a first pass that reads before writing would take two.
+fn zeroed(len: usize) -> Vec<f32> {
+    fill::zeroed_in_units(len, parallel::CHUNK_LEN, |_, _| ()).0
 }
 
 /// `Σ a b` in f64: eight running sums per chunk (so the additions
@@ -207,31 +201,36 @@ fn clear_faces(values: &mut [f32], side: usize) {
 
 /// The coarse right-hand side: the fine residual averaged with weights
 /// 1, 1/2, 1/4, 1/8 (over 8) for the node itself, its face, edge and
-/// corner neighbours.
+/// corner neighbours. Each coarse row reads the nine fine rows around it,
+/// adding the 27 terms of a node in z, y, x order.
 fn restrict(fine: &[f32], fine_side: usize, coarse: &mut [f32], coarse_side: usize) {
     let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
+    let half = |d: usize| if d == 1 { 1.0f32 } else { 0.5 };
     parallel::map_units_mut(coarse, plane, |k, slab| {
         slab.fill(0.0);
         if k == 0 || k == coarse_side - 1 {
             return;
         }
         for j in 1..coarse_side - 1 {
-            for i in 1..coarse_side - 1 {
-                let centre = 2 * k * fine_plane + 2 * j * fine_side + 2 * i;
+            let rows: [[&[f32]; 3]; 3] = std::array::from_fn(|dz| {
+                std::array::from_fn(|dy| {
+                    let start = (2 * k + dz - 1) * fine_plane + (2 * j + dy - 1) * fine_side;
+                    &fine[start..start + fine_side]
+                })
+            });
+            let out = &mut slab[j * coarse_side..(j + 1) * coarse_side];
+            for (i, value) in out.iter_mut().enumerate().take(coarse_side - 1).skip(1) {
                 let mut sum = 0.0;
-                for dz in [-1isize, 0, 1] {
-                    for dy in [-1isize, 0, 1] {
-                        for dx in [-1isize, 0, 1] {
-                            let weight = [dx, dy, dz]
-                                .iter()
-                                .map(|d| if *d == 0 { 1.0 } else { 0.5 })
-                                .product::<f32>();
-                            let n = centre as isize + dz * fine_plane as isize + dy * fine_side as isize + dx;
-                            sum += weight * fine[n as usize];
-                        }
+                for (dz, plane_rows) in rows.iter().enumerate() {
+                    for (dy, row) in plane_rows.iter().enumerate() {
+                        let weight = half(dz) * half(dy);
+                        let x = 2 * i;
+                        sum += weight * 0.5 * row[x - 1];
+                        sum += weight * row[x];
+                        sum += weight * 0.5 * row[x + 1];
                     }
                 }
-                slab[j * coarse_side + i] = sum / 8.0;
+                *value = sum / 8.0;
             }
         }
     });
@@ -317,7 +316,7 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
     field::add_divergence(samples, side, &mut levels[0].b);
     clear_faces(&mut levels[0].b, side);
     let rhs_norm = dot(&levels[0].b, &levels[0].b).sqrt();
-    let mut x = vec![0.0f32; levels[0].b.len()];
+    let mut x = zeroed(levels[0].b.len());
     if rhs_norm == 0.0 {
         return Grid { side, values: x };
     }
@@ -326,7 +325,7 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
         dot(&levels[0].b, &levels[0].x)
     };
     let mut rz = precondition(&mut levels);
-    let mut direction = levels[0].x.clone();
+    let mut direction = parallel::map_collect(&levels[0].x, |value| *value);
     for _ in 0..MAX_ITERATIONS {
         // The operator's product goes into the finest level's scratch,
         // which the next V-cycle overwrites only after the product is used:

@@ -95,13 +95,14 @@ impl Screening {
         }
     }
 
-    /// Adds each node's row sum (its entries are all `>= 0`) to
-    /// `diagonal`: the l1 smoother's diagonal. With the diagonal entry alone
-    /// Jacobi diverges where the samples are dense, since a sample's block
-    /// has rank one and an eigenvalue up to eight times its diagonal.
-    pub(super) fn add_row_sums(&self, diagonal: &mut [f32]) {
-        for block in &self.blocks {
-            for (row, offset) in self.corners.iter().enumerate() {
+    /// Each block's row sums (its entries are all `>= 0`) with their
+    /// nodes, in block order then corner order: the l1 smoother's share
+    /// of the diagonal. With the diagonal entry alone Jacobi diverges
+    /// where the samples are dense, since a sample's block has rank one
+    /// and an eigenvalue up to eight times its diagonal.
+    pub(super) fn row_sums(&self) -> impl Iterator<Item = (usize, f32)> + '_ {
+        self.blocks.iter().flat_map(move |block| {
+            self.corners.iter().enumerate().map(move |(row, offset)| {
                 let sum: f32 = (0..8)
                     .map(|column| {
                         block.matrix[if row <= column {
@@ -111,16 +112,17 @@ impl Screening {
                         }]
                     })
                     .sum();
-                diagonal[block.base + offset] += sum;
-            }
-        }
+                (block.base + offset, sum)
+            })
+        })
     }
 
-    /// `out -= S x`, each node's term times its `scale` when given. The
-    /// blocks of a slab of cells write two slabs of nodes, so the even
+    /// `out -= S x`, each block's term at each of its corners times its
+    /// `scale` when given (one per corner of each block, in block order).
+    /// The blocks of a slab of cells write two slabs of nodes, so the even
     /// slabs run in parallel, then the odd ones: every node adds its
     /// blocks' terms in the same order on any thread count.
-    pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32], scale: Option<&[f32]>) {
+    pub(super) fn subtract_product(&self, x: &[f32], out: &mut [f32], scale: Option<&[[f32; 8]]>) {
         let pair = 2 * self.plane;
         for parity in 0..2 {
             let offset = parity * self.plane;
@@ -130,7 +132,8 @@ impl Screening {
                     return;
                 }
                 let origin = k * self.plane;
-                for block in &self.blocks[self.slab_starts[k]..self.slab_starts[k + 1]] {
+                let first = self.slab_starts[k];
+                for (index, block) in self.blocks[first..self.slab_starts[k + 1]].iter().enumerate() {
                     let values = self.corners.map(|corner| x[block.base + corner]);
                     for row in 0..8 {
                         let mut sum = 0.0;
@@ -143,7 +146,7 @@ impl Screening {
                             sum += block.matrix[entry] * value;
                         }
                         let node = block.base + self.corners[row];
-                        part[node - origin] -= scale.map_or(sum, |scale| scale[node] * sum);
+                        part[node - origin] -= scale.map_or(sum, |scale| scale[first + index][row] * sum);
                     }
                 }
             });

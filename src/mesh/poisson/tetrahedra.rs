@@ -44,7 +44,7 @@ pub(super) fn extract(grid: &Grid, level: f64, wanted: impl Fn([usize; 3]) -> bo
         std::array::from_fn(|corner| (corner & 1) + (corner >> 1 & 1) * side + (corner >> 2) * plane);
     let inside: Vec<bool> = parallel::map_collect(&grid.values, |value| f64::from(*value) > level);
     let slabs: Vec<usize> = (0..side - 1).collect();
-    let pieces = parallel::map_collect(&slabs, |&k| {
+    let pieces = parallel::map_each(&slabs, |&k| {
         let mut triangles: Vec<[EdgeKey; 3]> = Vec::new();
         for j in 0..side - 1 {
             // Most rows of cells lie wholly inside or outside: their four

@@ -1,0 +1,111 @@
+//! The damped inverse diagonal of one level's l1 Jacobi smoother, kept
+//! sparse: away from the samples it is the Laplacian's alone, one value
+//! for most of the grid, so only the nodes the screening reaches hold
+//! their own. A full grid of it would be one more array of every node to
+//! allocate and to read in every sweep.
+
+use super::MAX_POISSON_DEPTH;
+use super::screening::Screening;
+use crate::kernel::parallel;
+
+/// The most nodes a row of any level has.
+const MAX_SIDE: usize = (1 << MAX_POISSON_DEPTH) + 1;
+
+/// `damping / (Laplacian diagonal + screening row sum)` at every node.
+pub(super) struct SmoothingDiagonal {
+    /// The value where the screening does not reach.
+    constant: f32,
+    /// The nodes the screening reaches, ascending, and their values.
+    nodes: Vec<usize>,
+    values: Vec<f32>,
+    /// Where each row of nodes (constant y and z) starts in `nodes`, and
+    /// the end.
+    row_starts: Vec<usize>,
+    /// The value at each corner of each screening block, in block order.
+    block_values: Vec<[f32; 8]>,
+    side: usize,
+}
+
+impl SmoothingDiagonal {
+    /// The diagonal of a level of `side` nodes a side: `damping` over
+    /// `laplacian_entry` plus each node's screening row sums, added in
+    /// block order (as a dense grid of the sums would add them).
+    pub(super) fn new(screening: &Screening, laplacian_entry: f32, damping: f32, side: usize) -> Self {
+        // Each node's sums keep block order through the sort: the key
+        // carries each sum's place in it.
+        let mut sums: Vec<(usize, usize, f32)> = screening
+            .row_sums()
+            .enumerate()
+            .map(|(order, (node, sum))| (node, order, sum))
+            .collect();
+        parallel::sort_unstable_by_key(&mut sums, |&(node, order, _)| (node, order));
+        let (mut nodes, mut values) = (Vec::new(), Vec::new());
+        let mut block_values = vec![[0.0f32; 8]; sums.len() / 8];
+        for run in sums.chunk_by(|a, b| a.0 == b.0) {
+            let value = damping
+                / run
+                    .iter()
+                    .fold(laplacian_entry, |total, &(_, _, sum)| total + sum);
+            for &(_, order, _) in run {
+                block_values[order / 8][order % 8] = value;
+            }
+            nodes.push(run[0].0);
+            values.push(value);
+        }
+        let row_starts = (0..=side * side)
+            .map(|row| nodes.partition_point(|&node| node < row * side))
+            .collect();
+        SmoothingDiagonal {
+            constant: damping / laplacian_entry,
+            nodes,
+            values,
+            row_starts,
+            block_values,
+            side,
+        }
+    }
+
+    /// The value at each corner of each screening block, in block order.
+    pub(super) fn block_values(&self) -> &[[f32; 8]] {
+        &self.block_values
+    }
+
+    /// `x = d b` at every node.
+    pub(super) fn scale_into(&self, b: &[f32], x: &mut [f32]) {
+        let constant = self.constant;
+        parallel::map_chunks_mut(x, |chunk, values| {
+            let start = chunk * parallel::CHUNK_LEN;
+            for (value, b) in values.iter_mut().zip(&b[start..]) {
+                *value = b * constant;
+            }
+        });
+        for (&node, &d) in self.nodes.iter().zip(&self.values) {
+            x[node] = b[node] * d;
+        }
+    }
+
+    /// `values = x + d (values + b)` over the nodes `first..` of one row,
+    /// `values` shorter than the row.
+    pub(super) fn update_row(&self, first: usize, values: &mut [f32], x: &[f32], b: &[f32]) {
+        let end = first + values.len();
+        let (x, b) = (&x[first..end], &b[first..end]);
+        let row = first / self.side;
+        let range = self.row_starts[row]..self.row_starts[row + 1];
+        if range.is_empty() {
+            let d = self.constant;
+            for ((value, x), b) in values.iter_mut().zip(x).zip(b) {
+                *value = x + d * (*value + b);
+            }
+            return;
+        }
+        let mut row_values = [self.constant; MAX_SIDE];
+        for (&node, &d) in self.nodes[range.clone()].iter().zip(&self.values[range]) {
+            if (first..end).contains(&node) {
+                row_values[node - first] = d;
+            }
+        }
+        for (((value, x), b), d) in values.iter_mut().zip(x).zip(b).zip(&row_values) {
+            *value = x + d * (*value + b);
+        }
+    }
+}
