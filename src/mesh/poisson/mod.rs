@@ -185,7 +185,7 @@ impl PointCloud {
     /// fits the normals (splatted with the quadratic B-spline, each sample
     /// weighted by the area it stands for) while the trilinear χ at the
     /// samples is pulled to its level with weight `point_weight`, solved in
-    /// f32 by conjugate gradients preconditioned with a multigrid V-cycle,
+    /// f32 by conjugate gradients preconditioned with a multigrid cycle,
     /// to a relative residual of 1e-3; then the level set of χ at the
     /// samples' weighted mean, by marching tetrahedra (six per cell, so the
     /// surface is watertight and has no ambiguous cases), trimmed as

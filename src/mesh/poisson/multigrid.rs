@@ -1,7 +1,8 @@
 //! The indicator function: `(GᵀG + S) χ = Gᵀ V` on the finest grid, with
 //! `GᵀG` the 7-point Laplacian, `S` the screening and χ held at zero on the
 //! cube's faces, solved by conjugate gradients preconditioned with one
-//! multigrid V-cycle. Coarser levels halve the cells a side down to four;
+//! multigrid cycle (a W-cycle at the finest levels, a V-cycle below).
+//! Coarser levels halve the cells a side down to four;
 //! their operators are the Laplacian rescaled to the finest grid's units
 //! plus the screening restricted to them. Weighted (l1) Jacobi smoothing,
 //! full-weighting restriction and trilinear prolongation: every node's
@@ -19,6 +20,14 @@ const DAMPING: f32 = 6.0 / 7.0;
 
 /// Sweeps before and after each coarse correction.
 const SMOOTHING_SWEEPS: usize = 2;
+
+/// The finest levels whose coarse correction is two cycles of the next
+/// level (a W-cycle there): with the screening, one cycle corrects the
+/// error near the samples poorly, so the conjugate gradients took seven
+/// steps on a depth camera's scan instead of five, and the two next levels
+/// cost an eighth and a sixty-fourth of the finest. Further down, the
+/// doubled visits would be spent on small levels' passes.
+const W_CYCLE_LEVELS: usize = 2;
 
 /// Sweeps that solve the coarsest level (27 unknowns).
 const COARSEST_SWEEPS: usize = 60;
@@ -149,28 +158,33 @@ fn zeroed(len: usize) -> Vec<f32> {
 fn dot(a: &[f32], b: &[f32]) -> f64 {
     parallel::map_chunks(a, |chunk, values| {
         let start = chunk * parallel::CHUNK_LEN;
-        let others = &b[start..start + values.len()];
-        let mut lanes = [0.0f64; 8];
-        let (whole, rest) = (values.chunks_exact(8), others.chunks_exact(8));
-        let (tail, other_tail) = (whole.remainder(), rest.remainder());
-        for (x, y) in whole.zip(rest) {
-            for lane in 0..8 {
-                lanes[lane] += f64::from(x[lane]) * f64::from(y[lane]);
-            }
-        }
-        let tail_sum: f64 = tail
-            .iter()
-            .zip(other_tail)
-            .map(|(x, y)| f64::from(*x) * f64::from(*y))
-            .sum();
-        lanes.iter().sum::<f64>() + tail_sum
+        chunk_dot(values, &b[start..start + values.len()])
     })
     .iter()
     .sum()
 }
 
-/// `target += scale * values`.
-fn add_scaled(target: &mut [f32], scale: f64, values: &[f32]) {
+/// One chunk's share of [`dot`].
+fn chunk_dot(values: &[f32], others: &[f32]) -> f64 {
+    let mut lanes = [0.0f64; 8];
+    let (whole, rest) = (values.chunks_exact(8), others.chunks_exact(8));
+    let (tail, other_tail) = (whole.remainder(), rest.remainder());
+    for (x, y) in whole.zip(rest) {
+        for lane in 0..8 {
+            lanes[lane] += f64::from(x[lane]) * f64::from(y[lane]);
+        }
+    }
+    let tail_sum: f64 = tail
+        .iter()
+        .zip(other_tail)
+        .map(|(x, y)| f64::from(*x) * f64::from(*y))
+        .sum();
+    lanes.iter().sum::<f64>() + tail_sum
+}
+
+/// `target += scale * values`, returning the new `target`'s [`dot`] with
+/// itself when `square` (each chunk summed while it is in cache).
+fn add_scaled(target: &mut [f32], scale: f64, values: &[f32], square: bool) -> f64 {
     let scale = scale as f32;
     parallel::map_chunks_mut(target, |chunk, part| {
         let start = chunk * parallel::CHUNK_LEN;
@@ -178,7 +192,10 @@ fn add_scaled(target: &mut [f32], scale: f64, values: &[f32]) {
         for (t, v) in part.iter_mut().zip(&values[start..end]) {
             *t += scale * v;
         }
-    });
+        if square { chunk_dot(part, part) } else { 0.0 }
+    })
+    .iter()
+    .sum()
 }
 
 /// Zeroes the nodes on the cube's faces, where the screening's blocks of
@@ -274,15 +291,22 @@ fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: 
     });
 }
 
-/// One V-cycle from `levels[0]` down, from `x = 0` at every level.
-fn v_cycle(levels: &mut [Level]) {
-    let (level, coarser) = levels.split_first_mut().expect("a V-cycle needs a level");
+/// One cycle from `levels[0]` down, which is level `depth` of the
+/// hierarchy, from `x = 0` or on from its current `x`: a V-cycle, but for
+/// the first [`W_CYCLE_LEVELS`] levels, whose coarse correction is two
+/// cycles of the next level.
+fn cycle(levels: &mut [Level], depth: usize, from_zero: bool) {
+    let (level, coarser) = levels.split_first_mut().expect("a cycle needs a level");
     let sweeps = if coarser.is_empty() {
         COARSEST_SWEEPS
     } else {
         SMOOTHING_SWEEPS
     };
-    level.smooth_from_zero();
+    if from_zero {
+        level.smooth_from_zero();
+    } else {
+        level.smooth();
+    }
     for _ in 1..sweeps {
         level.smooth();
     }
@@ -291,7 +315,10 @@ fn v_cycle(levels: &mut [Level]) {
     };
     level.residual();
     restrict(&level.scratch, level.side, &mut next.b, next.side);
-    v_cycle(coarser);
+    cycle(coarser, depth + 1, true);
+    if depth < W_CYCLE_LEVELS {
+        cycle(coarser, depth + 1, false);
+    }
     let next = &coarser[0];
     prolong_add(&next.x, next.side, &mut level.x, level.side);
     for _ in 0..SMOOTHING_SWEEPS {
@@ -300,7 +327,7 @@ fn v_cycle(levels: &mut [Level]) {
 }
 
 /// χ at every node of the domain's grid, by conjugate gradients
-/// preconditioned with one V-cycle (symmetric: as many sweeps before as
+/// preconditioned with one [`cycle`] (symmetric: as many sweeps before as
 /// after, restriction the transpose of prolongation over 8), from zero.
 pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Grid {
     let side = domain.side_nodes();
@@ -321,14 +348,14 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
         return Grid { side, values: x };
     }
     let precondition = |levels: &mut [Level]| {
-        v_cycle(levels);
+        cycle(levels, 0, true);
         dot(&levels[0].b, &levels[0].x)
     };
     let mut rz = precondition(&mut levels);
     let mut direction = parallel::map_collect(&levels[0].x, |value| *value);
     for _ in 0..MAX_ITERATIONS {
         // The operator's product goes into the finest level's scratch,
-        // which the next V-cycle overwrites only after the product is used:
+        // which the next cycle overwrites only after the product is used:
         // one grid fewer to allocate and touch.
         let mut product = std::mem::take(&mut levels[0].scratch);
         levels[0].subtract_operator(&direction, None, &mut product);
@@ -337,10 +364,10 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
             break;
         }
         let step = rz / curvature;
-        add_scaled(&mut x, step, &direction);
-        add_scaled(&mut levels[0].b, step, &product);
+        add_scaled(&mut x, step, &direction, false);
+        let residual = add_scaled(&mut levels[0].b, step, &product, true);
         levels[0].scratch = product;
-        if dot(&levels[0].b, &levels[0].b).sqrt() < TOLERANCE * rhs_norm {
+        if residual.sqrt() < TOLERANCE * rhs_norm {
             break;
         }
         let rz_next = precondition(&mut levels);
