@@ -109,3 +109,54 @@ impl SmoothingDiagonal {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use proptest::prelude::*;
+
+    use super::*;
+    use crate::mesh::poisson::domain::Samples;
+
+    proptest! {
+        #[test]
+        fn the_sparse_diagonal_is_the_dense_one(
+            points in prop::collection::vec(prop::array::uniform3(0.0..7.0f64), 1..60),
+            values in prop::collection::vec(-1.0..1.0f32, 2 * 9 * 9 * 9),
+        ) {
+            let side = 9;
+            let samples = Samples {
+                normals: vec![[0.0; 3]; points.len()],
+                weights: vec![0.7; points.len()],
+                points,
+            };
+            let screening = Screening::assemble(&samples, 0, side, 4.0);
+            let diagonal = SmoothingDiagonal::new(&screening, 6.0, 0.8, side);
+            let mut dense = vec![6.0f32; side * side * side];
+            for (node, sum) in screening.row_sums() {
+                dense[node] += sum;
+            }
+            dense.iter_mut().for_each(|d| *d = 0.8 / *d);
+            let (x, b) = values.split_at(side * side * side);
+            let mut scaled = vec![0.0; x.len()];
+            diagonal.scale_into(b, &mut scaled);
+            for node in 0..x.len() {
+                prop_assert_eq!(scaled[node], b[node] * dense[node]);
+            }
+            for row in 0..side * side {
+                let first = row * side + 1;
+                let mut updated = x[first..first + side - 2].to_vec();
+                diagonal.update_row(first, &mut updated, x, b);
+                for (offset, value) in updated.iter().enumerate() {
+                    let node = first + offset;
+                    prop_assert_eq!(*value, x[node] + dense[node] * (x[node] + b[node]));
+                }
+            }
+            for (block, corners) in diagonal.block_values().iter().enumerate() {
+                for (corner, value) in corners.iter().enumerate() {
+                    let node = screening.row_sums().nth(block * 8 + corner).unwrap().0;
+                    prop_assert_eq!(*value, dense[node]);
+                }
+            }
+        }
+    }
+}

@@ -101,20 +101,40 @@ pub(super) fn trimmed(surface: Surface, density: Option<&Density>) -> Surface {
 }
 
 /// Each cube's count replaced by the sum over the 3x3x3 cubes around it
-/// (those inside the grid), one axis at a time.
+/// (those inside the grid), one axis at a time, a slab of cubes per task.
 fn box_sums(mut counts: Vec<u32>, cubes: usize) -> Vec<u32> {
-    let strides = [1, cubes, cubes * cubes];
-    for stride in strides {
-        let before = counts.clone();
-        for (index, count) in counts.iter_mut().enumerate() {
-            let position = index / stride % cubes;
-            if position > 0 {
-                *count += before[index - stride];
+    let plane = cubes * cubes;
+    for axis in 0..3 {
+        let before = parallel::map_collect(&counts, |&count| count);
+        parallel::map_units_mut(&mut counts, plane, |z, slab| {
+            for (y, row) in slab.chunks_exact_mut(cubes).enumerate() {
+                let start = z * plane + y * cubes;
+                if axis == 0 {
+                    for (x, count) in row.iter_mut().enumerate() {
+                        if x > 0 {
+                            *count += before[start + x - 1];
+                        }
+                        if x + 1 < cubes {
+                            *count += before[start + x + 1];
+                        }
+                    }
+                    continue;
+                }
+                let (position, stride) = if axis == 1 { (y, cubes) } else { (z, plane) };
+                if position > 0 {
+                    let below = &before[start - stride..start - stride + cubes];
+                    row.iter_mut()
+                        .zip(below)
+                        .for_each(|(count, other)| *count += other);
+                }
+                if position + 1 < cubes {
+                    let above = &before[start + stride..start + stride + cubes];
+                    row.iter_mut()
+                        .zip(above)
+                        .for_each(|(count, other)| *count += other);
+                }
             }
-            if position + 1 < cubes {
-                *count += before[index + stride];
-            }
-        }
+        });
     }
     counts
 }
@@ -126,6 +146,28 @@ mod tests {
     use super::*;
 
     proptest! {
+        #[test]
+        fn box_sums_add_the_cubes_around_each_within_the_grid(
+            cubes in 1..7usize,
+            seed in prop::collection::vec(0..1000u32, 343),
+        ) {
+            let counts: Vec<u32> = seed[..cubes * cubes * cubes].to_vec();
+            let sums = box_sums(counts.clone(), cubes);
+            let at = |x: usize, y: usize, z: usize| counts[(z * cubes + y) * cubes + x];
+            for z in 0..cubes {
+                for y in 0..cubes {
+                    for x in 0..cubes {
+                        let near = |c: usize| c.saturating_sub(1)..(c + 2).min(cubes);
+                        let expected: u32 = near(z)
+                            .flat_map(|k| near(y).flat_map(move |j| near(x).map(move |i| (i, j, k))))
+                            .map(|(i, j, k)| at(i, j, k))
+                            .sum();
+                        prop_assert_eq!(sums[(z * cubes + y) * cubes + x], expected);
+                    }
+                }
+            }
+        }
+
         #[test]
         fn a_cell_skipped_before_cutting_has_no_dense_point(
             points in prop::collection::vec(prop::array::uniform3(0.0..16.0f64), 1..200),
