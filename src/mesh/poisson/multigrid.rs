@@ -23,10 +23,11 @@ const SMOOTHING_SWEEPS: usize = 2;
 
 /// The finest levels whose coarse correction is two cycles of the next
 /// level (a W-cycle there): with the screening, one cycle corrects the
-/// error near the samples poorly, so the conjugate gradients took seven
-/// steps on a depth camera's scan instead of five, and the two next levels
-/// cost an eighth and a sixty-fourth of the finest. Further down, the
-/// doubled visits would be spent on small levels' passes.
+/// error near the samples poorly and the conjugate gradients need more
+/// steps, while the next two levels cost an eighth and a sixty-fourth of
+/// the finest, so visiting them twice costs less than the steps it saves.
+/// Further down, the doubled visits would be spent on small levels'
+/// passes.
 const W_CYCLE_LEVELS: usize = 2;
 
 /// Sweeps that solve the coarsest level (27 unknowns).
