@@ -3,6 +3,7 @@
 //! nodes.
 
 use super::domain::Samples;
+use super::lattice::Lattice;
 
 /// The quadratic B-spline's weights at the lattice points `c - 1`, `c`,
 /// `c + 1` around the nearest one `c` to `coordinate`.
@@ -17,15 +18,15 @@ fn quadratic_weights(coordinate: f64) -> (isize, [f64; 3]) {
     (nearest as isize, weights)
 }
 
-/// Adds `Gᵀ V` to `sums`, the nodes of a grid of `side` nodes a side, where `V` is the
+/// Adds `Gᵀ V` to `sums`, the nodes of `lattice`, where `V` is the
 /// field the indicator's gradient should match: minus each sample's
 /// weighted normal (the indicator is 1 inside, 0 outside), splatted with the
 /// quadratic B-spline onto the edges of each axis (an x edge joins node
 /// `(i, j, k)` to `(i + 1, j, k)` and sits at its middle), and `G` the
 /// difference along each edge. Serial in sample order, so the sums are
 /// the same bytes on any thread count.
-pub(super) fn add_divergence(samples: &Samples, side: usize, sums: &mut [f32]) {
-    let strides = [1, side, side * side];
+pub(super) fn add_divergence(samples: &Samples, lattice: Lattice, sums: &mut [f32]) {
+    let strides = [1, lattice.row(), lattice.plane()];
     for (point, normal) in samples.points.iter().zip(&samples.normals) {
         for axis in 0..3 {
             let mut shifted = *point;

@@ -1,13 +1,16 @@
 //! Screened Poisson surface reconstruction (Kazhdan and Hoppe 2013) on a
-//! regular grid: the samples' normals splatted into a vector field
-//! (`domain.rs`), the indicator function whose gradient best fits it while
-//! vanishing at the samples solved by multigrid (`multigrid.rs`,
-//! `screening.rs`), its level set at the samples' mean value extracted by
+//! regular grid: the box of the cube that holds the samples and their
+//! areas (`domain.rs`, `lattice.rs`), their normals splatted into a vector
+//! field (`field.rs`), the indicator function whose gradient best fits it
+//! while vanishing at the samples solved by multigrid (`multigrid.rs`,
+//! `screening.rs`, `smoothing.rs`, `coarsest.rs`), its level set at the samples' mean value extracted by
 //! marching tetrahedra (`tetrahedra.rs`), and vertices far from every
 //! sample trimmed when asked (`trim.rs`).
 
+mod coarsest;
 mod domain;
 mod field;
+mod lattice;
 mod multigrid;
 mod screening;
 mod smoothing;
@@ -19,8 +22,9 @@ use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 
 /// The deepest grid [`PointCloud::poisson_surface`] builds: 2^8 cells a
-/// side, about 17 million nodes, each holding about eight f32 values
-/// while the solve runs. Each level deeper multiplies the nodes by eight.
+/// side, up to 17 million nodes (fewer when the points are flatter than
+/// a cube), each holding about eight f32 values while the solve runs.
+/// Each level deeper multiplies the nodes by eight.
 pub const MAX_POISSON_DEPTH: u32 = 8;
 
 /// The coarsest depth: the grid keeps three empty cells around the points,
@@ -42,7 +46,10 @@ const MIN_DEPTH: u32 = 3;
 pub struct PoissonSurface {
     /// The grid has 2^`octree_depth` cells a side over the reconstruction
     /// cube: the resolution an adaptive octree of that depth has at its
-    /// finest. 3 to [`MAX_POISSON_DEPTH`]; default 8.
+    /// finest. Along each axis the grid keeps only the eighths of the cube
+    /// that hold the points with three cells to spare, so a flat scene
+    /// solves on a slab of the cube with the cube's cells. 3 to
+    /// [`MAX_POISSON_DEPTH`]; default 8.
     pub octree_depth: u32,
     /// The side of the reconstruction cube in the cloud's units, centred on
     /// the points' bounding box (the SDK's "spatial width of the octree");
@@ -181,7 +188,8 @@ impl PoissonSurface {
 impl PointCloud {
     /// The closed surface whose inside the oriented points bound, by
     /// screened Poisson reconstruction: the indicator function χ on a
-    /// regular grid of 2^`octree_depth` cells a side whose gradient best
+    /// regular grid of the cube's 2^`octree_depth` cells a side (cut to the
+    /// eighths along each axis that hold the points) whose gradient best
     /// fits the normals (splatted with the quadratic B-spline, each sample
     /// weighted by the area it stands for) while the trilinear χ at the
     /// samples is pulled to its level with weight `point_weight`, solved in
@@ -202,7 +210,8 @@ impl PointCloud {
     /// does not hold the points with three cells to spare), `scale_factor`,
     /// `point_weight` or `density_trim` out of range;
     /// [`Error::EmptyCloud`]; [`Error::NonFinitePoint`]; [`Error::Degenerate`]
-    /// when the points all coincide.
+    /// when the points all coincide (or should rounding ever leave the
+    /// coarsest grid's operator without a Cholesky factor).
     ///
     /// ```
     /// use vitreous::{MeshSampling, PoissonSurface, TriangleMesh};
@@ -223,7 +232,7 @@ impl PointCloud {
         })?;
         let domain = domain::Domain::around(self.positions(), params)?;
         let samples = domain.samples(self.positions(), normals);
-        let indicator = multigrid::solve(&domain, &samples, params.point_weight);
+        let indicator = multigrid::solve(&domain, &samples, params.point_weight)?;
         let level = samples.mean_value(&indicator);
         let density = trim::Density::of(&samples, domain.cells, params.density_trim);
         let surface = tetrahedra::extract(&indicator, level, |node| {

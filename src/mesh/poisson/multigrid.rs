@@ -1,18 +1,22 @@
 //! The indicator function: `(GᵀG + S) χ = Gᵀ V` on the finest grid, with
 //! `GᵀG` the 7-point Laplacian, `S` the screening and χ held at zero on the
-//! cube's faces, solved by conjugate gradients preconditioned with one
+//! grid's faces, solved by conjugate gradients preconditioned with one
 //! multigrid cycle (a W-cycle at the finest levels, a V-cycle below).
-//! Coarser levels halve the cells a side down to four;
-//! their operators are the Laplacian rescaled to the finest grid's units
-//! plus the screening restricted to them. Weighted (l1) Jacobi smoothing,
-//! full-weighting restriction and trilinear prolongation: every node's
-//! update reads only the previous sweep, so each sweep is parallel over
-//! slabs and the same bytes on any thread count.
+//! Coarser levels halve the cells along every axis while they can
+//! ([`Lattice::coarser`]); their operators are the Laplacian rescaled to
+//! the finest grid's units plus the screening restricted to them, and the
+//! coarsest is solved exactly ([`CoarsestSolve`]). Weighted (l1) Jacobi
+//! smoothing, full-weighting restriction and trilinear prolongation: every
+//! node's update reads only the previous sweep, so each sweep is parallel
+//! over slabs and the same bytes on any thread count.
 
+use super::coarsest::CoarsestSolve;
 use super::domain::{Domain, Grid, Samples};
 use super::field;
+use super::lattice::Lattice;
 use super::screening::Screening;
 use super::smoothing::SmoothingDiagonal;
+use crate::error::{Error, Result};
 use crate::kernel::{fill, parallel};
 
 /// Jacobi's damping, the smoothing optimum for the 7-point Laplacian.
@@ -30,9 +34,6 @@ const SMOOTHING_SWEEPS: usize = 2;
 /// passes.
 const W_CYCLE_LEVELS: usize = 2;
 
-/// Sweeps that solve the coarsest level (27 unknowns).
-const COARSEST_SWEEPS: usize = 60;
-
 /// The solve stops once the residual is this small relative to the
 /// right-hand side: solving on to 1e-5 moves no vertex of the test
 /// spheres and tori by more than a fiftieth of a cell.
@@ -44,7 +45,7 @@ const MAX_ITERATIONS: usize = 30;
 
 /// One level of the hierarchy.
 struct Level {
-    side: usize,
+    lattice: Lattice,
     laplacian: f32,
     diagonal: SmoothingDiagonal,
     screening: Screening,
@@ -54,13 +55,13 @@ struct Level {
 }
 
 impl Level {
-    fn new(side: usize, shift: u32, samples: &Samples, point_weight: f64) -> Level {
-        let len = side * side * side;
+    fn new(lattice: Lattice, shift: u32, samples: &Samples, point_weight: f64) -> Level {
+        let len = lattice.len();
         let laplacian = 1.0 / (1u32 << (2 * shift)) as f32;
-        let screening = Screening::assemble(samples, shift, side, point_weight);
-        let diagonal = SmoothingDiagonal::new(&screening, 6.0 * laplacian, DAMPING, side);
+        let screening = Screening::assemble(samples, shift, lattice, point_weight);
+        let diagonal = SmoothingDiagonal::new(&screening, 6.0 * laplacian, DAMPING, lattice);
         Level {
-            side,
+            lattice,
             laplacian,
             diagonal,
             screening,
@@ -89,7 +90,7 @@ impl Level {
             None => self.laplacian_into(input, out, |_, _| {}),
         }
         self.screening.subtract_product(input, out, None);
-        clear_faces(out, self.side);
+        clear_faces(out, self.lattice);
     }
 
     /// `out = -L input` at the interior nodes, 0 on the faces, with `L` the
@@ -97,26 +98,26 @@ impl Level {
     /// the node index of its first entry while it is in cache: one pass
     /// over the grid, a slab at a time, for every use of the operator.
     fn laplacian_into(&self, input: &[f32], out: &mut [f32], finish: impl Fn(usize, &mut [f32]) + Sync) {
-        let side = self.side;
-        let plane = side * side;
+        let [nx, ny, nz] = self.lattice.nodes;
+        let plane = self.lattice.plane();
         let laplacian = self.laplacian;
         parallel::map_units_mut(out, plane, |k, slab| {
-            if k == 0 || k == side - 1 {
+            if k == 0 || k == nz - 1 {
                 slab.fill(0.0);
                 return;
             }
-            for j in 1..side - 1 {
-                let row = k * plane + j * side;
-                let centre = &input[row..row + side];
-                let [south, north, below, above] = [row - side, row + side, row - plane, row + plane]
-                    .map(|start| &input[start..start + side]);
-                let out = &mut slab[j * side..(j + 1) * side];
-                for i in 1..side - 1 {
+            for j in 1..ny - 1 {
+                let row = k * plane + j * nx;
+                let centre = &input[row..row + nx];
+                let [south, north, below, above] =
+                    [row - nx, row + nx, row - plane, row + plane].map(|start| &input[start..start + nx]);
+                let out = &mut slab[j * nx..(j + 1) * nx];
+                for i in 1..nx - 1 {
                     let neighbours =
                         centre[i - 1] + centre[i + 1] + south[i] + north[i] + below[i] + above[i];
                     out[i] = -laplacian * (6.0 * centre[i] - neighbours);
                 }
-                finish(row + 1, &mut out[1..side - 1]);
+                finish(row + 1, &mut out[1..nx - 1]);
             }
         });
     }
@@ -140,7 +141,7 @@ impl Level {
         });
         self.screening
             .subtract_product(x, &mut next, Some(diagonal.block_values()));
-        clear_faces(&mut next, self.side);
+        clear_faces(&mut next, self.lattice);
         self.scratch = std::mem::replace(&mut self.x, next);
     }
 }
@@ -199,21 +200,22 @@ fn add_scaled(target: &mut [f32], scale: f64, values: &[f32], square: bool) -> f
     .sum()
 }
 
-/// Zeroes the nodes on the cube's faces, where the screening's blocks of
+/// Zeroes the nodes on the grid's faces, where the screening's blocks of
 /// border cells reach.
-fn clear_faces(values: &mut [f32], side: usize) {
-    let plane = side * side;
+fn clear_faces(values: &mut [f32], lattice: Lattice) {
+    let [nx, ny, nz] = lattice.nodes;
+    let plane = lattice.plane();
     parallel::map_units_mut(values, plane, |k, slab| {
-        if k == 0 || k == side - 1 {
+        if k == 0 || k == nz - 1 {
             slab.fill(0.0);
             return;
         }
-        for j in 0..side {
-            slab[j * side] = 0.0;
-            slab[j * side + side - 1] = 0.0;
+        for j in 0..ny {
+            slab[j * nx] = 0.0;
+            slab[j * nx + nx - 1] = 0.0;
         }
-        slab[..side].fill(0.0);
-        slab[plane - side..].fill(0.0);
+        slab[..nx].fill(0.0);
+        slab[plane - nx..].fill(0.0);
     });
 }
 
@@ -221,23 +223,24 @@ fn clear_faces(values: &mut [f32], side: usize) {
 /// 1, 1/2, 1/4, 1/8 (over 8) for the node itself, its face, edge and
 /// corner neighbours. Each coarse row reads the nine fine rows around it,
 /// adding the 27 terms of a node in z, y, x order.
-fn restrict(fine: &[f32], fine_side: usize, coarse: &mut [f32], coarse_side: usize) {
-    let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
+fn restrict(fine: &[f32], fine_lattice: Lattice, coarse: &mut [f32], coarse_lattice: Lattice) {
+    let (fine_row, fine_plane) = (fine_lattice.row(), fine_lattice.plane());
+    let [nx, ny, nz] = coarse_lattice.nodes;
     let half = |d: usize| if d == 1 { 1.0f32 } else { 0.5 };
-    parallel::map_units_mut(coarse, plane, |k, slab| {
+    parallel::map_units_mut(coarse, coarse_lattice.plane(), |k, slab| {
         slab.fill(0.0);
-        if k == 0 || k == coarse_side - 1 {
+        if k == 0 || k == nz - 1 {
             return;
         }
-        for j in 1..coarse_side - 1 {
+        for j in 1..ny - 1 {
             let rows: [[&[f32]; 3]; 3] = std::array::from_fn(|dz| {
                 std::array::from_fn(|dy| {
-                    let start = (2 * k + dz - 1) * fine_plane + (2 * j + dy - 1) * fine_side;
-                    &fine[start..start + fine_side]
+                    let start = (2 * k + dz - 1) * fine_plane + (2 * j + dy - 1) * fine_row;
+                    &fine[start..start + fine_row]
                 })
             });
-            let out = &mut slab[j * coarse_side..(j + 1) * coarse_side];
-            for (i, value) in out.iter_mut().enumerate().take(coarse_side - 1).skip(1) {
+            let out = &mut slab[j * nx..(j + 1) * nx];
+            for (i, value) in out.iter_mut().enumerate().take(nx - 1).skip(1) {
                 let mut sum = 0.0;
                 for (dz, plane_rows) in rows.iter().enumerate() {
                     for (dy, row) in plane_rows.iter().enumerate() {
@@ -256,8 +259,9 @@ fn restrict(fine: &[f32], fine_side: usize, coarse: &mut [f32], coarse_side: usi
 
 /// `fine += P coarse`, `P` trilinear interpolation: per fine row, the up
 /// to four coarse rows it lies between, then along the row.
-fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: usize) {
-    let (fine_plane, plane) = (fine_side * fine_side, coarse_side * coarse_side);
+fn prolong_add(coarse: &[f32], coarse_lattice: Lattice, fine: &mut [f32], fine_lattice: Lattice) {
+    let (coarse_row, plane) = (coarse_lattice.row(), coarse_lattice.plane());
+    let (fine_row, fine_plane) = (fine_lattice.row(), fine_lattice.plane());
     let parents = |i: usize| -> [(usize, f32); 2] {
         if i.is_multiple_of(2) {
             [(i / 2, 1.0), (i / 2, 0.0)]
@@ -266,21 +270,21 @@ fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: 
         }
     };
     parallel::map_units_mut(fine, fine_plane, |k, slab| {
-        let mut row = vec![0.0f32; coarse_side];
-        for j in 0..fine_side {
+        let mut row = vec![0.0f32; coarse_row];
+        for j in 0..fine_lattice.nodes[1] {
             row.fill(0.0);
             for (pk, wk) in parents(k) {
                 for (pj, wj) in parents(j) {
                     let weight = wk * wj;
                     if weight != 0.0 {
-                        let start = pk * plane + pj * coarse_side;
-                        for (r, c) in row.iter_mut().zip(&coarse[start..start + coarse_side]) {
+                        let start = pk * plane + pj * coarse_row;
+                        for (r, c) in row.iter_mut().zip(&coarse[start..start + coarse_row]) {
                             *r += weight * c;
                         }
                     }
                 }
             }
-            let out = &mut slab[j * fine_side..(j + 1) * fine_side];
+            let out = &mut slab[j * fine_row..(j + 1) * fine_row];
             for (i, value) in out.iter_mut().enumerate() {
                 *value += if i.is_multiple_of(2) {
                     row[i / 2]
@@ -295,33 +299,33 @@ fn prolong_add(coarse: &[f32], coarse_side: usize, fine: &mut [f32], fine_side: 
 /// One cycle from `levels[0]` down, which is level `depth` of the
 /// hierarchy, from `x = 0` or on from its current `x`: a V-cycle, but for
 /// the first [`W_CYCLE_LEVELS`] levels, whose coarse correction is two
-/// cycles of the next level.
-fn cycle(levels: &mut [Level], depth: usize, from_zero: bool) {
+/// cycles of the next level. The last level is solved by `coarsest`;
+/// a cycle there on from its `x` finds it solved already (the W-cycle's
+/// second visit, with the same `b`), so keeps it.
+fn cycle(levels: &mut [Level], coarsest: &CoarsestSolve, depth: usize, from_zero: bool) {
     let (level, coarser) = levels.split_first_mut().expect("a cycle needs a level");
-    let sweeps = if coarser.is_empty() {
-        COARSEST_SWEEPS
-    } else {
-        SMOOTHING_SWEEPS
+    let Some(next) = coarser.first_mut() else {
+        if from_zero {
+            coarsest.solve(&level.b, &mut level.x);
+        }
+        return;
     };
     if from_zero {
         level.smooth_from_zero();
     } else {
         level.smooth();
     }
-    for _ in 1..sweeps {
+    for _ in 1..SMOOTHING_SWEEPS {
         level.smooth();
     }
-    let Some(next) = coarser.first_mut() else {
-        return;
-    };
     level.residual();
-    restrict(&level.scratch, level.side, &mut next.b, next.side);
-    cycle(coarser, depth + 1, true);
+    restrict(&level.scratch, level.lattice, &mut next.b, next.lattice);
+    cycle(coarser, coarsest, depth + 1, true);
     if depth < W_CYCLE_LEVELS {
-        cycle(coarser, depth + 1, false);
+        cycle(coarser, coarsest, depth + 1, false);
     }
     let next = &coarser[0];
-    prolong_add(&next.x, next.side, &mut level.x, level.side);
+    prolong_add(&next.x, next.lattice, &mut level.x, level.lattice);
     for _ in 0..SMOOTHING_SWEEPS {
         level.smooth();
     }
@@ -330,26 +334,30 @@ fn cycle(levels: &mut [Level], depth: usize, from_zero: bool) {
 /// χ at every node of the domain's grid, by conjugate gradients
 /// preconditioned with one [`cycle`] (symmetric: as many sweeps before as
 /// after, restriction the transpose of prolongation over 8), from zero.
-pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Grid {
-    let side = domain.side_nodes();
-    let mut levels = Vec::new();
-    let (mut level_side, mut shift) = (side, 0);
-    while level_side >= 5 {
-        levels.push(Level::new(level_side, shift, samples, point_weight));
-        level_side = (level_side - 1) / 2 + 1;
-        shift += 1;
-    }
+pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Result<Grid> {
+    let lattice = domain.lattice();
+    let mut levels: Vec<Level> = std::iter::successors(Some(lattice), |l| l.coarser())
+        .zip(0..)
+        .map(|(level, shift)| Level::new(level, shift, samples, point_weight))
+        .collect();
+    let last = levels.last().expect("the finest level is always built");
+    let coarsest = CoarsestSolve::new(last.lattice, last.laplacian, &last.screening).ok_or_else(|| {
+        Error::Degenerate {
+            operation: "Poisson reconstruction",
+            reason: "the coarsest grid's operator lost its positive definiteness to rounding".to_string(),
+        }
+    })?;
     // The finest level's `b` holds the residual and its `x` the
     // preconditioned residual, so the solve needs only two more grids.
-    field::add_divergence(samples, side, &mut levels[0].b);
-    clear_faces(&mut levels[0].b, side);
+    field::add_divergence(samples, lattice, &mut levels[0].b);
+    clear_faces(&mut levels[0].b, lattice);
     let rhs_norm = dot(&levels[0].b, &levels[0].b).sqrt();
     let mut x = zeroed(levels[0].b.len());
     if rhs_norm == 0.0 {
-        return Grid { side, values: x };
+        return Ok(Grid { lattice, values: x });
     }
     let precondition = |levels: &mut [Level]| {
-        cycle(levels, 0, true);
+        cycle(levels, &coarsest, 0, true);
         dot(&levels[0].b, &levels[0].x)
     };
     let mut rz = precondition(&mut levels);
@@ -383,5 +391,5 @@ pub(super) fn solve(domain: &Domain, samples: &Samples, point_weight: f64) -> Gr
             }
         });
     }
-    Grid { side, values: x }
+    Ok(Grid { lattice, values: x })
 }

@@ -3,6 +3,7 @@
 //! as one symmetric 8x8 block per occupied cell.
 
 use super::domain::Samples;
+use super::lattice::Lattice;
 use crate::kernel::parallel;
 
 /// The upper triangle of a symmetric 8x8 block, row by row.
@@ -30,22 +31,14 @@ pub(super) struct Screening {
 
 impl Screening {
     /// The blocks of the level `shift` levels coarser than the samples'
-    /// grid, whose `side` nodes a side span the same cube: each sample
+    /// grid, whose `lattice` spans the same box: each sample
     /// weighs `point_weight` times its area, over `8^shift`, which makes the
     /// block the Galerkin restriction of the finest one (trilinear
     /// interpolation from the coarser grid is exact on the finer).
     /// Accumulated in f64 per cell in sample order.
-    pub(super) fn assemble(samples: &Samples, shift: u32, side: usize, point_weight: f64) -> Screening {
-        let corners = [
-            0,
-            1,
-            side,
-            side + 1,
-            side * side,
-            side * side + 1,
-            side * side + side,
-            side * side + side + 1,
-        ];
+    pub(super) fn assemble(samples: &Samples, shift: u32, lattice: Lattice, point_weight: f64) -> Screening {
+        let (row, plane) = (lattice.row(), lattice.plane());
+        let corners = [0, 1, row, row + 1, plane, plane + 1, plane + row, plane + row + 1];
         let mut blocks = Vec::new();
         if point_weight > 0.0 {
             let scale = f64::from(1u32 << shift);
@@ -54,14 +47,15 @@ impl Screening {
                 .iter()
                 .map(|point| {
                     let scaled = point.map(|c| c / scale);
-                    let cell = scaled.map(|c| (c.floor() as usize).min(side - 2));
+                    let cell =
+                        [0, 1, 2].map(|axis| (scaled[axis].floor() as usize).min(lattice.nodes[axis] - 2));
                     (cell, [0, 1, 2].map(|axis| scaled[axis] - cell[axis] as f64))
                 })
                 .collect();
             let mut order: Vec<(usize, u32)> = located
                 .iter()
                 .enumerate()
-                .map(|(index, (cell, _))| ((cell[2] * side + cell[1]) * side + cell[0], index as u32))
+                .map(|(index, (cell, _))| (lattice.index(*cell), index as u32))
                 .collect();
             parallel::sort_unstable_by_key(&mut order, |&entry| entry);
             let weight_scale = point_weight / scale.powi(3);
@@ -83,8 +77,7 @@ impl Screening {
                 });
             }
         }
-        let plane = side * side;
-        let slab_starts = (0..side)
+        let slab_starts = (0..lattice.nodes[2])
             .map(|k| blocks.partition_point(|b| b.base < k * plane))
             .collect();
         Screening {
@@ -113,6 +106,23 @@ impl Screening {
                     })
                     .sum();
                 (block.base + offset, sum)
+            })
+        })
+    }
+
+    /// Every entry of every block as `(row node, column node, value)`,
+    /// both triangles: the nodes repeat where blocks share them, and their
+    /// values add.
+    pub(super) fn entries(&self) -> impl Iterator<Item = (usize, usize, f32)> + '_ {
+        self.blocks.iter().flat_map(move |block| {
+            (0..64).map(move |entry| {
+                let (row, column) = (entry / 8, entry % 8);
+                let value = block.matrix[packed(row.min(column), row.max(column))];
+                (
+                    block.base + self.corners[row],
+                    block.base + self.corners[column],
+                    value,
+                )
             })
         })
     }

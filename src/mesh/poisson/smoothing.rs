@@ -5,6 +5,7 @@
 //! allocate and to read in every sweep.
 
 use super::MAX_POISSON_DEPTH;
+use super::lattice::Lattice;
 use super::screening::Screening;
 use crate::kernel::parallel;
 
@@ -23,14 +24,15 @@ pub(super) struct SmoothingDiagonal {
     row_starts: Vec<usize>,
     /// The value at each corner of each screening block, in block order.
     block_values: Vec<[f32; 8]>,
-    side: usize,
+    /// The nodes of a row.
+    row_len: usize,
 }
 
 impl SmoothingDiagonal {
-    /// The diagonal of a level of `side` nodes a side: `damping` over
+    /// The diagonal of a level of `lattice`'s nodes: `damping` over
     /// `laplacian_entry` plus each node's screening row sums, added in
     /// block order (as a dense grid of the sums would add them).
-    pub(super) fn new(screening: &Screening, laplacian_entry: f32, damping: f32, side: usize) -> Self {
+    pub(super) fn new(screening: &Screening, laplacian_entry: f32, damping: f32, lattice: Lattice) -> Self {
         // Each node's sums keep block order through the sort: the key
         // carries each sum's place in it.
         let mut sums: Vec<(usize, usize, f32)> = screening
@@ -52,8 +54,9 @@ impl SmoothingDiagonal {
             nodes.push(run[0].0);
             values.push(value);
         }
-        let row_starts = (0..=side * side)
-            .map(|row| nodes.partition_point(|&node| node < row * side))
+        let row_len = lattice.row();
+        let row_starts = (0..=lattice.len() / row_len)
+            .map(|row| nodes.partition_point(|&node| node < row * row_len))
             .collect();
         SmoothingDiagonal {
             constant: damping / laplacian_entry,
@@ -61,7 +64,7 @@ impl SmoothingDiagonal {
             values,
             row_starts,
             block_values,
-            side,
+            row_len,
         }
     }
 
@@ -89,7 +92,7 @@ impl SmoothingDiagonal {
     pub(super) fn update_row(&self, first: usize, values: &mut [f32], x: &[f32], b: &[f32]) {
         let end = first + values.len();
         let (x, b) = (&x[first..end], &b[first..end]);
-        let row = first / self.side;
+        let row = first / self.row_len;
         let range = self.row_starts[row]..self.row_starts[row + 1];
         if range.is_empty() {
             let d = self.constant;
@@ -120,31 +123,32 @@ mod tests {
     proptest! {
         #[test]
         fn the_sparse_diagonal_is_the_dense_one(
-            points in prop::collection::vec(prop::array::uniform3(0.0..7.0f64), 1..60),
-            values in prop::collection::vec(-1.0..1.0f32, 2 * 9 * 9 * 9),
+            points in prop::collection::vec(prop::array::uniform3(0.0..6.0f64), 1..60),
+            values in prop::collection::vec(-1.0..1.0f32, 2 * 9 * 7 * 8),
         ) {
-            let side = 9;
+            let lattice = Lattice { nodes: [9, 7, 8] };
+            let (len, row) = (lattice.len(), lattice.row());
             let samples = Samples {
                 normals: vec![[0.0; 3]; points.len()],
                 weights: vec![0.7; points.len()],
                 points,
             };
-            let screening = Screening::assemble(&samples, 0, side, 4.0);
-            let diagonal = SmoothingDiagonal::new(&screening, 6.0, 0.8, side);
-            let mut dense = vec![6.0f32; side * side * side];
+            let screening = Screening::assemble(&samples, 0, lattice, 4.0);
+            let diagonal = SmoothingDiagonal::new(&screening, 6.0, 0.8, lattice);
+            let mut dense = vec![6.0f32; len];
             for (node, sum) in screening.row_sums() {
                 dense[node] += sum;
             }
             dense.iter_mut().for_each(|d| *d = 0.8 / *d);
-            let (x, b) = values.split_at(side * side * side);
+            let (x, b) = values.split_at(len);
             let mut scaled = vec![0.0; x.len()];
             diagonal.scale_into(b, &mut scaled);
             for node in 0..x.len() {
                 prop_assert_eq!(scaled[node], b[node] * dense[node]);
             }
-            for row in 0..side * side {
-                let first = row * side + 1;
-                let mut updated = x[first..first + side - 2].to_vec();
+            for row_index in 0..len / row {
+                let first = row_index * row + 1;
+                let mut updated = x[first..first + row - 2].to_vec();
                 diagonal.update_row(first, &mut updated, x, b);
                 for (offset, value) in updated.iter().enumerate() {
                     let node = first + offset;

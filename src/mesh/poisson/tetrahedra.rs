@@ -38,25 +38,24 @@ pub(super) struct Surface {
 /// The surface of `grid - level` at zero, in the cells for which `wanted`
 /// of their lowest node holds.
 pub(super) fn extract(grid: &Grid, level: f64, wanted: impl Fn([usize; 3]) -> bool + Sync) -> Surface {
-    let side = grid.side;
-    let plane = side * side;
+    let [nx, ny, nz] = grid.lattice.nodes;
+    let plane = grid.lattice.plane();
     let offsets: [usize; 8] =
-        std::array::from_fn(|corner| (corner & 1) + (corner >> 1 & 1) * side + (corner >> 2) * plane);
+        std::array::from_fn(|corner| (corner & 1) + (corner >> 1 & 1) * nx + (corner >> 2) * plane);
     let inside: Vec<bool> = parallel::map_collect(&grid.values, |value| f64::from(*value) > level);
-    let slabs: Vec<usize> = (0..side - 1).collect();
+    let slabs: Vec<usize> = (0..nz - 1).collect();
     let pieces = parallel::map_each(&slabs, |&k| {
         let mut triangles: Vec<[EdgeKey; 3]> = Vec::new();
-        for j in 0..side - 1 {
+        for j in 0..ny - 1 {
             // Most rows of cells lie wholly inside or outside: their four
             // rows of nodes agree.
-            let row = k * plane + j * side;
-            let rows =
-                [row, row + side, row + plane, row + plane + side].map(|start| &inside[start..start + side]);
+            let row = k * plane + j * nx;
+            let rows = [row, row + nx, row + plane, row + plane + nx].map(|start| &inside[start..start + nx]);
             let first = rows[0][0];
             if rows.iter().all(|nodes| nodes.iter().all(|&b| b == first)) {
                 continue;
             }
-            for i in 0..side - 1 {
+            for i in 0..nx - 1 {
                 let base = row + i;
                 let corners = offsets.map(|offset| inside[base + offset]);
                 if corners.iter().all(|&b| b == corners[0]) || !wanted([i, j, k]) {
@@ -186,13 +185,13 @@ fn onto_level(grid: &Grid, mut point: [f64; 3], level: f64) -> [f64; 3] {
 fn edge_point(grid: &Grid, key: EdgeKey, level: f64) -> [f64; 3] {
     let lower = (key >> 3) as usize;
     let step = (key & 7) as usize;
-    let side = grid.side;
-    let upper = lower + (step & 1) + (step >> 1 & 1) * side + (step >> 2) * side * side;
+    let lattice = grid.lattice;
+    let upper = lower + (step & 1) + (step >> 1 & 1) * lattice.row() + (step >> 2) * lattice.plane();
     let (a, b) = (
         f64::from(grid.values[lower]) - level,
         f64::from(grid.values[upper]) - level,
     );
     let t = a / (a - b);
-    let node = [lower % side, lower / side % side, lower / (side * side)];
+    let node = lattice.node(lower);
     [0, 1, 2].map(|axis| node[axis] as f64 + t * (step >> axis & 1) as f64)
 }

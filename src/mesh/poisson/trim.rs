@@ -20,13 +20,13 @@ pub(super) struct Density {
 }
 
 impl Density {
-    /// The density of `samples` on a grid of `cells` cells a side, keeping
+    /// The density of `samples` on a grid of `cells` cells along each axis, keeping
     /// counts of at least `ratio` times the median sample's; `None` when
     /// `ratio` is 0 (nothing is trimmed) or there are no samples. The
     /// samples set the scale, not the vertices: where the solve invents
     /// more surface than the scan holds, most vertices are far from
     /// samples.
-    pub(super) fn of(samples: &Samples, cells: usize, ratio: f64) -> Option<Density> {
+    pub(super) fn of(samples: &Samples, cells: [usize; 3], ratio: f64) -> Option<Density> {
         if ratio == 0.0 || samples.points.is_empty() {
             return None;
         }
@@ -53,17 +53,18 @@ impl Density {
     /// is trimmed and it need not be cut at all.
     pub(super) fn may_be_dense(&self, node: [usize; 3]) -> bool {
         let cubes = self.counts.cubes;
-        let span = node.map(|c| {
+        let span: [[usize; 2]; 3] = std::array::from_fn(|axis| {
+            let last = cubes[axis] - 1;
             [
-                (c / TRIM_CELLS).min(cubes - 1),
-                ((c + 1) / TRIM_CELLS).min(cubes - 1),
+                (node[axis] / TRIM_CELLS).min(last),
+                ((node[axis] + 1) / TRIM_CELLS).min(last),
             ]
         });
         span[2].iter().any(|&z| {
             span[1].iter().any(|&y| {
-                span[0]
-                    .iter()
-                    .any(|&x| f64::from(self.counts.counts[(z * cubes + y) * cubes + x]) >= self.threshold)
+                span[0].iter().any(|&x| {
+                    f64::from(self.counts.counts[self.counts.cube_index([x, y, z])]) >= self.threshold
+                })
             })
         })
     }
@@ -102,33 +103,34 @@ pub(super) fn trimmed(surface: Surface, density: Option<&Density>) -> Surface {
 
 /// Each cube's count replaced by the sum over the 3x3x3 cubes around it
 /// (those inside the grid), one axis at a time, a slab of cubes per task.
-fn box_sums(mut counts: Vec<u32>, cubes: usize) -> Vec<u32> {
-    let plane = cubes * cubes;
+fn box_sums(mut counts: Vec<u32>, cubes: [usize; 3]) -> Vec<u32> {
+    let [cx, cy, cz] = cubes;
+    let plane = cx * cy;
     for axis in 0..3 {
         let before = parallel::map_collect(&counts, |&count| count);
         parallel::map_units_mut(&mut counts, plane, |z, slab| {
-            for (y, row) in slab.chunks_exact_mut(cubes).enumerate() {
-                let start = z * plane + y * cubes;
+            for (y, row) in slab.chunks_exact_mut(cx).enumerate() {
+                let start = z * plane + y * cx;
                 if axis == 0 {
                     for (x, count) in row.iter_mut().enumerate() {
                         if x > 0 {
                             *count += before[start + x - 1];
                         }
-                        if x + 1 < cubes {
+                        if x + 1 < cx {
                             *count += before[start + x + 1];
                         }
                     }
                     continue;
                 }
-                let (position, stride) = if axis == 1 { (y, cubes) } else { (z, plane) };
+                let (position, stride, along) = if axis == 1 { (y, cx, cy) } else { (z, plane, cz) };
                 if position > 0 {
-                    let below = &before[start - stride..start - stride + cubes];
+                    let below = &before[start - stride..start - stride + cx];
                     row.iter_mut()
                         .zip(below)
                         .for_each(|(count, other)| *count += other);
                 }
-                if position + 1 < cubes {
-                    let above = &before[start + stride..start + stride + cubes];
+                if position + 1 < along {
+                    let above = &before[start + stride..start + stride + cx];
                     row.iter_mut()
                         .zip(above)
                         .for_each(|(count, other)| *count += other);
@@ -148,21 +150,22 @@ mod tests {
     proptest! {
         #[test]
         fn box_sums_add_the_cubes_around_each_within_the_grid(
-            cubes in 1..7usize,
+            cubes in prop::array::uniform3(1..7usize),
             seed in prop::collection::vec(0..1000u32, 343),
         ) {
-            let counts: Vec<u32> = seed[..cubes * cubes * cubes].to_vec();
+            let [cx, cy, cz] = cubes;
+            let counts: Vec<u32> = seed[..cx * cy * cz].to_vec();
             let sums = box_sums(counts.clone(), cubes);
-            let at = |x: usize, y: usize, z: usize| counts[(z * cubes + y) * cubes + x];
-            for z in 0..cubes {
-                for y in 0..cubes {
-                    for x in 0..cubes {
-                        let near = |c: usize| c.saturating_sub(1)..(c + 2).min(cubes);
-                        let expected: u32 = near(z)
-                            .flat_map(|k| near(y).flat_map(move |j| near(x).map(move |i| (i, j, k))))
+            let at = |x: usize, y: usize, z: usize| counts[(z * cy + y) * cx + x];
+            for z in 0..cz {
+                for y in 0..cy {
+                    for x in 0..cx {
+                        let near = |c: usize, n: usize| c.saturating_sub(1)..(c + 2).min(n);
+                        let expected: u32 = near(z, cz)
+                            .flat_map(|k| near(y, cy).flat_map(move |j| near(x, cx).map(move |i| (i, j, k))))
                             .map(|(i, j, k)| at(i, j, k))
                             .sum();
-                        prop_assert_eq!(sums[(z * cubes + y) * cubes + x], expected);
+                        prop_assert_eq!(sums[(z * cy + y) * cx + x], expected);
                     }
                 }
             }
@@ -170,8 +173,8 @@ mod tests {
 
         #[test]
         fn a_cell_skipped_before_cutting_has_no_dense_point(
-            points in prop::collection::vec(prop::array::uniform3(0.0..16.0f64), 1..200),
-            probes in prop::collection::vec(prop::array::uniform3(0.0..15.0f64), 1..200),
+            points in prop::collection::vec(prop::array::uniform3(0.0..10.0f64), 1..200),
+            probes in prop::collection::vec(prop::array::uniform3(0.0..9.0f64), 1..200),
             ratio in 0.01..3.0f64,
         ) {
             let samples = Samples {
@@ -179,7 +182,7 @@ mod tests {
                 weights: vec![1.0; points.len()],
                 points,
             };
-            let density = Density::of(&samples, 16, ratio).unwrap();
+            let density = Density::of(&samples, [16, 12, 10], ratio).unwrap();
             for probe in probes {
                 // The probe and the corners of its cell, where vertices on
                 // the cell's edges may lie.
