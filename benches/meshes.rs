@@ -1,6 +1,6 @@
-//! The mesh skills: sampling a torus of 40k triangles (1M uniform points;
-//! 100k Poisson-disk points thinned from 500k) beside a plain serial
-//! uniform sampler, and the crop of the 1M-point tabletop by the padded
+//! The mesh skills: sampling tori (1M uniform points from 100k triangles
+//! and from 40k; 100k Poisson-disk points thinned from 500k on the 40k)
+//! beside a plain serial uniform sampler, and the crop of the 1M-point tabletop by the padded
 //! hull of a posed sphere mesh beside a plain serial loop over the hull's
 //! face planes; screened Poisson reconstruction at depth 8 from 100k
 //! oriented samples of a sphere, a torus, an open cap and the zoo's depth
@@ -52,19 +52,24 @@ fn plain_uniform(mesh: &TriangleMesh, count: usize) -> Vec<Point3<f32>> {
 
 fn meshes(c: &mut Criterion) {
     let ring = TriangleMesh::torus(100.0, 30.0, 200, 100).unwrap();
+    let fine_ring = TriangleMesh::torus(100.0, 30.0, 250, 200).unwrap();
     let mut group = c.benchmark_group("mesh_sampling");
     group.sample_size(10);
     group.throughput(Throughput::Elements(1_000_000));
-    group.bench_function(BenchmarkId::new("uniform", "torus 1M"), |b| {
-        b.iter(|| {
-            ring.sample_points(black_box(&MeshSampling::new(1_000_000)))
-                .unwrap()
-        })
-    });
-    group.bench_function(
-        BenchmarkId::new("reference: plain serial uniform", "torus 1M"),
-        |b| b.iter(|| plain_uniform(black_box(&ring), 1_000_000)),
-    );
+    for (label, mesh) in [
+        ("torus 40k triangles, 1M", &ring),
+        ("torus 100k triangles, 1M", &fine_ring),
+    ] {
+        group.bench_function(BenchmarkId::new("uniform", label), |b| {
+            b.iter(|| {
+                mesh.sample_points(black_box(&MeshSampling::new(1_000_000)))
+                    .unwrap()
+            })
+        });
+        group.bench_function(BenchmarkId::new("reference: plain serial uniform", label), |b| {
+            b.iter(|| plain_uniform(black_box(mesh), 1_000_000))
+        });
+    }
     group.throughput(Throughput::Elements(100_000));
     let poisson = MeshSampling::new(100_000)
         .sampling_method(MeshSamplingMethod::PoissonDisk)
