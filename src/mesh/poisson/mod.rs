@@ -3,9 +3,9 @@
 //! areas (`domain.rs`, `lattice.rs`), their normals splatted into a vector
 //! field (`field.rs`), the indicator function whose gradient best fits it
 //! while vanishing at the samples solved by multigrid (`multigrid.rs`,
-//! `screening.rs`, `smoothing.rs`, `coarsest.rs`), its level set at the samples' mean value extracted by
-//! marching tetrahedra (`tetrahedra.rs`), and vertices far from every
-//! sample trimmed when asked (`trim.rs`).
+//! `screening.rs`, `smoothing.rs`, `coarsest.rs`), its level set at the
+//! samples' mean value extracted by marching tetrahedra (`tetrahedra.rs`),
+//! and vertices far from every sample trimmed when asked (`trim.rs`).
 
 mod coarsest;
 mod domain;
