@@ -24,10 +24,7 @@ impl CoarsestSolve {
     /// screening (positive semidefinite) cannot change but by rounding.
     pub(super) fn new(lattice: Lattice, laplacian: f32, screening: &Screening) -> Option<CoarsestSolve> {
         let interior: Vec<usize> = (0..lattice.len())
-            .filter(|&index| {
-                let node = lattice.node(index);
-                (0..3).all(|axis| node[axis] > 0 && node[axis] + 1 < lattice.nodes[axis])
-            })
+            .filter(|&index| lattice.is_interior(index))
             .collect();
         let mut row_of = vec![usize::MAX; lattice.len()];
         for (row, &index) in interior.iter().enumerate() {
@@ -95,12 +92,8 @@ mod tests {
             };
             let screening = Screening::assemble(&samples, 0, lattice, 4.0);
             let laplacian = 0.25f32;
-            let interior = |index: usize| {
-                let node = lattice.node(index);
-                (0..3).all(|axis| node[axis] > 0 && node[axis] + 1 < nodes[axis])
-            };
             let x: Vec<f32> = (0..lattice.len())
-                .map(|index| if interior(index) { values[index] } else { 0.0 })
+                .map(|index| if lattice.is_interior(index) { values[index] } else { 0.0 })
                 .collect();
             // b = L x + S x, the Laplacian by its stencil and the screening
             // by the product the smoother subtracts.
@@ -109,7 +102,7 @@ mod tests {
             let strides = [1, lattice.row(), lattice.plane()];
             let b: Vec<f32> = (0..x.len())
                 .map(|index| {
-                    if !interior(index) {
+                    if !lattice.is_interior(index) {
                         return 0.0;
                     }
                     let neighbours: f32 = strides.iter().map(|&s| x[index - s] + x[index + s]).sum();

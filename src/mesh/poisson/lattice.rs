@@ -45,6 +45,12 @@ impl Lattice {
         [index % nx, index / nx % ny, index / (nx * ny)]
     }
 
+    /// Whether the node at an array index lies inside the grid, on no face.
+    pub(super) fn is_interior(self, index: usize) -> bool {
+        let node = self.node(index);
+        (0..3).all(|axis| node[axis] > 0 && node[axis] + 1 < self.nodes[axis])
+    }
+
     /// The next coarser level, half the cells along each axis, while every
     /// axis has an even number of cells and would keep at least two (the
     /// coarser nodes are then every other node of this level), and some

@@ -9,8 +9,10 @@ use crate::kernel::parallel;
 /// The upper triangle of a symmetric 8x8 block, row by row.
 const BLOCK_LEN: usize = 36;
 
-/// The position of entry `(row, column)`, `row <= column`, in a block.
+/// The position of entry `(row, column)` in a block, in either order: the
+/// block is symmetric, so both name the one stored entry.
 fn packed(row: usize, column: usize) -> usize {
+    let (row, column) = (row.min(column), row.max(column));
     row * 8 - row * (row + 1) / 2 + column
 }
 
@@ -96,15 +98,7 @@ impl Screening {
     pub(super) fn row_sums(&self) -> impl Iterator<Item = (usize, f32)> + '_ {
         self.blocks.iter().flat_map(move |block| {
             self.corners.iter().enumerate().map(move |(row, offset)| {
-                let sum: f32 = (0..8)
-                    .map(|column| {
-                        block.matrix[if row <= column {
-                            packed(row, column)
-                        } else {
-                            packed(column, row)
-                        }]
-                    })
-                    .sum();
+                let sum: f32 = (0..8).map(|column| block.matrix[packed(row, column)]).sum();
                 (block.base + offset, sum)
             })
         })
@@ -117,7 +111,7 @@ impl Screening {
         self.blocks.iter().flat_map(move |block| {
             (0..64).map(move |entry| {
                 let (row, column) = (entry / 8, entry % 8);
-                let value = block.matrix[packed(row.min(column), row.max(column))];
+                let value = block.matrix[packed(row, column)];
                 (
                     block.base + self.corners[row],
                     block.base + self.corners[column],
@@ -148,12 +142,7 @@ impl Screening {
                     for row in 0..8 {
                         let mut sum = 0.0;
                         for (column, value) in values.iter().enumerate() {
-                            let entry = if row <= column {
-                                packed(row, column)
-                            } else {
-                                packed(column, row)
-                            };
-                            sum += block.matrix[entry] * value;
+                            sum += block.matrix[packed(row, column)] * value;
                         }
                         let node = block.base + self.corners[row];
                         part[node - origin] -= scale.map_or(sum, |scale| scale[first + index][row] * sum);
