@@ -8,6 +8,7 @@ use nalgebra::Point3;
 
 use crate::error::Result;
 use crate::kernel::{parallel, simd};
+use crate::neighbors::block_copy::BlockCopy;
 use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
 use crate::neighbors::lists::Neighbor;
 use crate::neighbors::ranking::{Scratch, key_of, neighbor_of};
@@ -86,6 +87,8 @@ fn run_minimum(columns: [&[f32]; 3], query: [f32; 3]) -> f32 {
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
     blocks: Scratch,
+    /// The block of 1 cell around the last query's cell, copied whole.
+    near: BlockCopy,
     /// Each run's smallest squared distance, for the tie-break.
     minima: Vec<f32>,
     found: Vec<Neighbor>,
@@ -114,10 +117,15 @@ impl NeighborIndex<'_> {
         let threshold = (limit as f32).next_up();
         let ClosestScratch {
             blocks,
+            near,
             minima,
             found,
         } = buffers;
-        let key = match self.nearest_in_blocks(query, threshold, blocks, minima) {
+        let cell = self.grid.cell_of(query);
+        let settled = near
+            .nearest(&self.grid, cell, query, threshold, blocks)
+            .or_else(|| self.nearest_in_blocks(query, threshold, blocks, minima));
+        let key = match settled {
             Some(key) => key,
             None => {
                 found.clear();
@@ -133,12 +141,12 @@ impl NeighborIndex<'_> {
     }
 
     /// The smallest sort key within the squared distance `threshold` of
-    /// `query`, from the query's own cell, then blocks of 1 cell up to
-    /// [`MAX_BLOCK_RADIUS`] around it (`Some(None)` when a block shows there
+    /// `query`, from the blocks of 2 cells up to [`MAX_BLOCK_RADIUS`]
+    /// around its cell (the block of 1 cell was measured by [`BlockCopy`]) (`Some(None)` when a block shows there
     /// is none); `None` when no block settles it. A block settles it when
     /// its nearest is surely nearer than any point outside it, or when it
     /// holds the whole ball. One running minimum, no list: a correspondence
-    /// needs one neighbour, which its own cell often settles alone.
+    /// needs one neighbour.
     fn nearest_in_blocks(
         &self,
         query: [f32; 3],
@@ -149,7 +157,7 @@ impl NeighborIndex<'_> {
         let cell = self.grid.cell_of(query);
         let [xs, ys, zs] = self.grid.columns();
         let ids = self.grid.ids();
-        for block in 0..=MAX_BLOCK_RADIUS {
+        for block in 2..=MAX_BLOCK_RADIUS {
             let runs = blocks.gather_runs(&self.grid, cell, block);
             let nearest = simd::dispatch(BlockMinimum {
                 columns: [xs, ys, zs],

@@ -30,6 +30,11 @@ pub(crate) struct NeighborGrid {
     pub(crate) cell_keys: Vec<u64>,
     /// Start of each occupied cell in the sorted arrays, then the point count.
     pub(crate) cell_starts: Vec<u32>,
+    /// For every key up to the grid's cell count, the position in
+    /// `cell_keys` of the first occupied cell at or after it, when the grid
+    /// has few enough cells to afford it: a row's run is then two loads
+    /// instead of two searches of the occupied keys.
+    first_at_or_after: Option<Vec<u32>>,
     /// The points' x, y and z coordinates, each in cell order, then
     /// [`LANES`] infinities.
     pub(crate) coordinates: [Vec<f32>; 3],
@@ -67,6 +72,7 @@ impl NeighborGrid {
             low,
             cell_size,
             dims,
+            first_at_or_after: first_at_or_after(&cell_keys, dims, points.len()),
             cell_keys,
             cell_starts,
             coordinates,
@@ -122,6 +128,7 @@ impl NeighborGrid {
             low: self.low,
             cell_size: self.cell_size * factor as f64,
             dims,
+            first_at_or_after: first_at_or_after(&cell_keys, dims, points),
             cell_keys,
             cell_starts,
             coordinates: columns,
@@ -186,6 +193,10 @@ impl NeighborGrid {
     /// first of those cells.
     #[inline(always)]
     pub(crate) fn row_run(&self, cursor: &mut Option<usize>, start: u64, end: u64) -> std::ops::Range<usize> {
+        if let Some(first) = &self.first_at_or_after {
+            let (at, past) = (first[start as usize] as usize, first[end as usize] as usize);
+            return self.cell_starts[at] as usize..self.cell_starts[past] as usize;
+        }
         let at = advance(&self.cell_keys, *cursor, start);
         *cursor = Some(at);
         let past = advance(&self.cell_keys, Some(at), end);
@@ -224,6 +235,27 @@ impl NeighborGrid {
         let [nx, ny, _] = self.dims;
         [key % nx, key / nx % ny, key / (nx * ny)]
     }
+}
+
+/// Cells per point up to which a grid keeps a table of every key's first
+/// occupied cell: at most this many u32 entries a point.
+const DENSE_CELLS_PER_POINT: u64 = 4;
+
+/// The table of [`NeighborGrid`]'s `first_at_or_after` for the ascending
+/// occupied `cell_keys` of a grid of `dims` cells holding `points`, or
+/// `None` when the grid has more than [`DENSE_CELLS_PER_POINT`] cells a
+/// point.
+fn first_at_or_after(cell_keys: &[u64], dims: [u64; 3], points: usize) -> Option<Vec<u32>> {
+    let cells = dims[0].checked_mul(dims[1])?.checked_mul(dims[2])?;
+    if cells > DENSE_CELLS_PER_POINT.saturating_mul(points as u64) || cells >= u64::from(u32::MAX) {
+        return None;
+    }
+    let mut first = Vec::with_capacity(cells as usize + 1);
+    for (position, &key) in cell_keys.iter().enumerate() {
+        first.resize(key as usize + 1, position as u32);
+    }
+    first.resize(cells as usize + 1, cell_keys.len() as u32);
+    Some(first)
 }
 
 /// The first position at or after `from` (the start when `None`) of the
@@ -417,7 +449,31 @@ fn spread_3(bits: u64) -> u64 {
 
 #[cfg(test)]
 mod tests {
+    use proptest::prelude::*;
+
     use super::*;
+
+    proptest! {
+        #[test]
+        fn the_table_of_first_cells_finds_the_runs_the_search_finds(
+            points in prop::collection::vec(prop::array::uniform3(-5.0f32..5.0), 1..200),
+            cell_size in 0.3f64..3.0,
+            rows in prop::collection::vec((0u64..4096, 0u64..64), 1..50),
+        ) {
+            let grid = NeighborGrid::new(&points, [-5.0; 3], [5.0; 3], cell_size);
+            let cells = grid.dims.iter().product::<u64>();
+            // Asked as for a cloud large enough to afford the table.
+            let table = first_at_or_after(&grid.cell_keys, grid.dims, 1 << 20)
+                .expect("a grid of at most 35^3 cells affords the table for 2^20 points");
+            prop_assert_eq!(table.len() as u64, cells + 1);
+            for (start, len) in rows {
+                let start = start % cells;
+                let end = (start + len).min(cells);
+                let searched = advance(&grid.cell_keys, None, start)..advance(&grid.cell_keys, None, end);
+                prop_assert_eq!(table[start as usize] as usize..table[end as usize] as usize, searched);
+            }
+        }
+    }
 
     #[test]
     fn points_a_hair_outside_the_box_take_the_edge_cells() {

@@ -31,6 +31,7 @@
 //! it or on the thread count.
 
 pub(crate) mod batch;
+mod block_copy;
 pub(crate) mod candidates;
 pub(crate) mod centred;
 pub(crate) mod closest;
