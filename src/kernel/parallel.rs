@@ -165,6 +165,21 @@ where
     }
 }
 
+/// Sorts `items` by `key`, a merge sort that takes runs already in order
+/// as they are: for items nearly in order, as registration's queries are
+/// after the pass before. Stable.
+pub(crate) fn sort_by_key<T, K, F>(items: &mut [T], key: F)
+where
+    T: Send,
+    K: Ord,
+    F: Fn(&T) -> K + Sync,
+{
+    #[cfg(feature = "rayon")]
+    items.par_sort_by_key(key);
+    #[cfg(not(feature = "rayon"))]
+    items.sort_by_key(key);
+}
+
 /// Sorts `items` by `key`, which no two items share (so the result is unique).
 pub(crate) fn sort_unstable_by_key<T, K, F>(items: &mut [T], key: F)
 where

@@ -192,17 +192,25 @@ impl NeighborIndex<'_> {
     /// The indices of `points` in the order of the grid cells they fall
     /// in (then by index): queries in that order meet the cells of their
     /// neighbours one after another, so the gathered block is reused and
-    /// stays in cache. Points that are not finite come last.
-    pub(crate) fn query_order(&self, points: &[Point3<f64>]) -> Vec<u32> {
+    /// stays in cache. Points that are not finite come last. `previous`, an
+    /// order of the same points before they moved a little, is where the
+    /// sort starts from: the order found is the same, and found faster.
+    pub(crate) fn query_order(&self, points: &[Point3<f64>], previous: Option<&[u32]>) -> Vec<u32> {
         let [nx, ny, _] = self.grid.dims;
-        let mut keyed: Vec<(u64, u32)> = parallel::map_collect_enumerated(points, |index, point| {
-            let key = self.query_point(*point).map_or(u64::MAX, |query| {
+        let keyed_at = |index: usize| {
+            let key = self.query_point(points[index]).map_or(u64::MAX, |query| {
                 let [x, y, z] = self.grid.cell_of(query);
                 (z * ny + y) * nx + x
             });
             (key, index as u32)
-        });
-        parallel::sort_unstable_by_key(&mut keyed, |&pair| pair);
+        };
+        let mut keyed: Vec<(u64, u32)> = match previous {
+            Some(order) if order.len() == points.len() => {
+                parallel::map_collect(order, |&index| keyed_at(index as usize))
+            }
+            _ => parallel::map_collect_enumerated(points, |index, _| keyed_at(index)),
+        };
+        parallel::sort_by_key(&mut keyed, |&pair| pair);
         keyed.into_iter().map(|(_, index)| index).collect()
     }
 
@@ -248,7 +256,9 @@ mod tests {
             // In the order registration visits them too, where the blocks'
             // row cursors move only forward.
             let points: Vec<Point3<f64>> = queries.iter().map(|&q| q.into()).collect();
-            let order = index.query_order(&points);
+            let order = index.query_order(&points, None);
+            let reversed: Vec<u32> = (0..points.len() as u32).rev().collect();
+            prop_assert_eq!(&index.query_order(&points, Some(&reversed)), &order);
             for query in queries.iter().copied().chain(order.iter().map(|&i| queries[i as usize])) {
                 let found = index.nearest_within(query.into(), radius, &mut buffers).unwrap();
                 let listed = index.within_radius(query, radius).unwrap();

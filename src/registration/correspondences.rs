@@ -71,6 +71,8 @@ pub(crate) struct Pass<S> {
     pub(crate) count: usize,
     pub(crate) squared_sum: f64,
     pub(crate) sums: S,
+    /// The order the source points were visited in.
+    pub(crate) order: Vec<u32>,
 }
 
 impl<S> Pass<S> {
@@ -80,6 +82,7 @@ impl<S> Pass<S> {
             count: 0,
             squared_sum: 0.0,
             sums,
+            order: Vec::new(),
         }
     }
 
@@ -119,9 +122,10 @@ pub(crate) fn pass<S: Sums>(
     motion: &Similarity3<f64>,
     distance: f64,
     empty: impl Fn() -> S + Sync,
+    previous: Option<&[u32]>,
 ) -> Result<Pass<S>> {
     let moved = parallel::map_collect(source, |point| motion.transform_point(&point.cast::<f64>()));
-    let order = target.index.query_order(&moved);
+    let order = target.index.query_order(&moved, previous);
     let origin = target.origin();
     let tasks = parallel::ranges(order.len(), QUERIES_PER_TASK);
     let units = parallel::map_parts(tasks, |_, task| {
@@ -146,6 +150,7 @@ pub(crate) fn pass<S: Sums>(
         total.squared_sum += unit.squared_sum;
         total.sums.merge(unit.sums);
     }
+    total.order = order;
     Ok(total)
 }
 
@@ -168,6 +173,7 @@ pub(crate) fn measured_fit(
         &motion.similarity(),
         distance,
         || (),
+        None,
     )?;
     Ok(Registration {
         transformation: motion,

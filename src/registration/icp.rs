@@ -295,7 +295,14 @@ pub(crate) fn iterate<S: Sums>(
     );
     let from_frame = to_frame.inverse();
     let mut motion = initial;
-    let mut current = pass(target, positions, &motion.similarity(), criteria.distance, &empty)?;
+    let mut current = pass(
+        target,
+        positions,
+        &motion.similarity(),
+        criteria.distance,
+        &empty,
+        None,
+    )?;
     if current.count < min_pairs {
         return Err(Error::Registration {
             method,
@@ -321,7 +328,14 @@ pub(crate) fn iterate<S: Sums>(
             Motion::Scaled(increment)
         };
         motion = moved.after(&motion);
-        let next = pass(target, positions, &motion.similarity(), criteria.distance, &empty)?;
+        let next = pass(
+            target,
+            positions,
+            &motion.similarity(),
+            criteria.distance,
+            &empty,
+            Some(&current.order),
+        )?;
         iterations += 1;
         let settled = criteria.settled(&current, &next, positions.len());
         current = next;
