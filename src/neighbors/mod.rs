@@ -11,14 +11,16 @@
 //!   query's reach), widens the block or asks the tree when the block
 //!   cannot settle; [`lists`] holds what it returns, `hybrid` its hybrid
 //!   query on the nearest cells first, `closest` its nearest-within query
-//!   for points outside the cloud (registration's correspondences).
+//!   for points outside the cloud (registration's correspondences), which
+//!   measures a query's 3 x 3 x 3 cells copied whole (`block_copy`).
 //! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
 //!   cannot settle to a coarse grid and then to the tree.
 //! - [`search`]: one pass of queries over a grid: each query measured against
 //!   the block of cells around its own, answered when no point outside the
 //!   block can be nearer.
 //! - [`grid`]: the points sorted into cells ([`radix_sort`]) and gathered
-//!   into coordinate columns; [`scale`] estimates its cell size.
+//!   into coordinate columns, with a table of each key's first occupied cell
+//!   when the grid has few cells a point; [`scale`] estimates its cell size.
 //! - [`candidates`], [`nearest`], [`wide`]: a block's points packed into
 //!   padded columns, the k + 1 smallest distances selected without sorting,
 //!   and the vectorised loops (AVX-512 or AVX2, with a scalar twin) under
