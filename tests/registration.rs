@@ -448,6 +448,13 @@ fn every_parameter_error_names_its_parameter() {
         cloud.centroid_translation_to(&broken, Motion::identity()),
         Err(Error::NonFinitePoint { .. })
     ));
+    // A start that moves the source beyond f32's range names the moved point.
+    let beyond = PointToPointIcp::new(1.0)
+        .initial_transformation_matrix(Motion::Rigid(Isometry3::translation(1e39, 0.0, 0.0)));
+    match cloud.register_point_to_point(&cloud, &beyond) {
+        Err(Error::InvalidParameter { name, .. }) => assert_eq!(name, "point"),
+        other => panic!("expected an error naming the moved point, got {other:?}"),
+    }
 }
 
 #[test]

@@ -9,6 +9,7 @@ use nalgebra::Point3;
 use crate::error::Result;
 use crate::kernel::{parallel, simd};
 use crate::neighbors::block_copy::BlockCopy;
+use crate::neighbors::centred::centre;
 use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
 use crate::neighbors::lists::Neighbor;
 use crate::neighbors::ranking::{Scratch, key_of, neighbor_of};
@@ -95,24 +96,41 @@ pub(crate) struct ClosestScratch {
 }
 
 impl NeighborIndex<'_> {
-    /// The point nearest to `point` among those within `radius` of it
-    /// (inclusive; finite and `> 0`), ties by index, as
-    /// [`NeighborIndex::within_radius`] cut to one: the same measure, the
-    /// same limit, the same order.
+    /// `points` in the index's centred frame, as the nearest-within
+    /// queries take them: computed once for a registration pass, which
+    /// also orders them by cell.
     ///
     /// # Errors
-    /// [`crate::Error::InvalidParameter`] naming `point` when it is not
-    /// finite.
+    /// [`crate::Error::InvalidParameter`] naming `point` for the first
+    /// point that is not finite (or not within f32 range of the cloud).
+    pub(crate) fn centred_queries(&self, points: &[Point3<f64>]) -> Result<Vec<[f32; 3]>> {
+        let centroid = self.centroid();
+        let queries = parallel::map_collect(points, |&point| centre(&centroid, point));
+        match queries
+            .iter()
+            .position(|query| !query.iter().all(|value| value.is_finite()))
+        {
+            Some(first) => Err(self
+                .query_point(points[first])
+                .expect_err("the point is not finite")),
+            None => Ok(queries),
+        }
+    }
+
+    /// The point nearest to the centred `query` (from
+    /// [`NeighborIndex::centred_queries`]) among those within `radius` of
+    /// it (inclusive; finite and `> 0`), ties by index, as
+    /// [`NeighborIndex::within_radius`] cut to one: the same measure, the
+    /// same limit, the same order.
     pub(crate) fn nearest_within(
         &self,
-        point: Point3<f64>,
+        query: [f32; 3],
         radius: f64,
         buffers: &mut ClosestScratch,
-    ) -> Result<Option<Neighbor>> {
-        let query = self.query_point(point)?;
+    ) -> Option<Neighbor> {
         let limit = radius * radius;
         if self.squared_distance_to_grid(query) > limit {
-            return Ok(None);
+            return None;
         }
         let threshold = (limit as f32).next_up();
         let ClosestScratch {
@@ -135,9 +153,8 @@ impl NeighborIndex<'_> {
                     .map(|neighbor| key_of(neighbor.squared_distance, neighbor.index))
             }
         };
-        Ok(key
-            .map(neighbor_of)
-            .filter(|neighbor| f64::from(neighbor.squared_distance) <= limit))
+        key.map(neighbor_of)
+            .filter(|neighbor| f64::from(neighbor.squared_distance) <= limit)
     }
 
     /// The smallest sort key within the squared distance `threshold` of
@@ -189,26 +206,23 @@ impl NeighborIndex<'_> {
         None
     }
 
-    /// The indices of `points` in the order of the grid cells they fall
-    /// in (then by index): queries in that order meet the cells of their
-    /// neighbours one after another, so the gathered block is reused and
-    /// stays in cache. Points that are not finite come last. `previous`, an
-    /// order of the same points before they moved a little, is where the
-    /// sort starts from: the order found is the same, and found faster.
-    pub(crate) fn query_order(&self, points: &[Point3<f64>], previous: Option<&[u32]>) -> Vec<u32> {
+    /// The indices of the centred `queries` in the order of the grid cells
+    /// they fall in (then by index): queries in that order meet the cells
+    /// of their neighbours one after another, so the gathered block is
+    /// reused and stays in cache. `previous`, an order of the same queries
+    /// before they moved a little, is where the sort starts from: the order
+    /// found is the same, and found faster.
+    pub(crate) fn query_order(&self, queries: &[[f32; 3]], previous: Option<&[u32]>) -> Vec<u32> {
         let [nx, ny, _] = self.grid.dims;
         let keyed_at = |index: usize| {
-            let key = self.query_point(points[index]).map_or(u64::MAX, |query| {
-                let [x, y, z] = self.grid.cell_of(query);
-                (z * ny + y) * nx + x
-            });
-            (key, index as u32)
+            let [x, y, z] = self.grid.cell_of(queries[index]);
+            ((z * ny + y) * nx + x, index as u32)
         };
         let mut keyed: Vec<(u64, u32)> = match previous {
-            Some(order) if order.len() == points.len() => {
+            Some(order) if order.len() == queries.len() => {
                 parallel::map_collect(order, |&index| keyed_at(index as usize))
             }
-            _ => parallel::map_collect_enumerated(points, |index, _| keyed_at(index)),
+            _ => parallel::map_collect_enumerated(queries, |index, _| keyed_at(index)),
         };
         parallel::sort_by_key(&mut keyed, |&pair| pair);
         keyed.into_iter().map(|(_, index)| index).collect()
@@ -256,12 +270,13 @@ mod tests {
             // In the order registration visits them too, where the blocks'
             // row cursors move only forward.
             let points: Vec<Point3<f64>> = queries.iter().map(|&q| q.into()).collect();
-            let order = index.query_order(&points, None);
+            let centred = index.centred_queries(&points).unwrap();
+            let order = index.query_order(&centred, None);
             let reversed: Vec<u32> = (0..points.len() as u32).rev().collect();
-            prop_assert_eq!(&index.query_order(&points, Some(&reversed)), &order);
-            for query in queries.iter().copied().chain(order.iter().map(|&i| queries[i as usize])) {
-                let found = index.nearest_within(query.into(), radius, &mut buffers).unwrap();
-                let listed = index.within_radius(query, radius).unwrap();
+            prop_assert_eq!(&index.query_order(&centred, Some(&reversed)), &order);
+            for at in (0..queries.len()).chain(order.iter().map(|&i| i as usize)) {
+                let found = index.nearest_within(centred[at], radius, &mut buffers);
+                let listed = index.within_radius(queries[at], radius).unwrap();
                 prop_assert_eq!(found, listed.first().copied());
             }
         }

@@ -125,7 +125,8 @@ pub(crate) fn pass<S: Sums>(
     previous: Option<&[u32]>,
 ) -> Result<Pass<S>> {
     let moved = parallel::map_collect(source, |point| motion.transform_point(&point.cast::<f64>()));
-    let order = target.index.query_order(&moved, previous);
+    let queries = target.index.centred_queries(&moved)?;
+    let order = target.index.query_order(&queries, previous);
     let origin = target.origin();
     let tasks = parallel::ranges(order.len(), QUERIES_PER_TASK);
     let units = parallel::map_parts(tasks, |_, task| {
@@ -133,7 +134,11 @@ pub(crate) fn pass<S: Sums>(
         let mut found = Pass::empty(empty());
         for &index in &order[task] {
             let moved = moved[index as usize];
-            if let Some(neighbor) = target.index.nearest_within(moved, distance, &mut buffers)? {
+            if let Some(neighbor) =
+                target
+                    .index
+                    .nearest_within(queries[index as usize], distance, &mut buffers)
+            {
                 let at = neighbor.index as usize;
                 let paired = target.positions[at].coords.cast::<f64>();
                 found.count += 1;
@@ -141,11 +146,10 @@ pub(crate) fn pass<S: Sums>(
                 found.sums.add(moved.coords - origin, paired - origin, at);
             }
         }
-        Ok(found)
+        found
     });
     let mut total = Pass::empty(empty());
     for unit in units {
-        let unit = unit?;
         total.count += unit.count;
         total.squared_sum += unit.squared_sum;
         total.sums.merge(unit.sums);
