@@ -131,20 +131,28 @@ pub(crate) fn pass<S: Sums>(
     let tasks = parallel::ranges(order.len(), QUERIES_PER_TASK);
     let units = parallel::map_parts(tasks, |_, task| {
         let mut buffers = ClosestScratch::default();
+        // The pairs are found first and summed after: the target positions
+        // they load are scattered, and a loop of loads alone keeps many of
+        // those misses in flight where one after each search would wait.
+        let pairs: Vec<(u32, u32)> = order[task]
+            .iter()
+            .filter_map(|&index| {
+                let neighbor =
+                    target
+                        .index
+                        .nearest_within(queries[index as usize], distance, &mut buffers)?;
+                Some((index, neighbor.index))
+            })
+            .collect();
         let mut found = Pass::empty(empty());
-        for &index in &order[task] {
+        for (index, at) in pairs {
             let moved = moved[index as usize];
-            if let Some(neighbor) =
-                target
-                    .index
-                    .nearest_within(queries[index as usize], distance, &mut buffers)
-            {
-                let at = neighbor.index as usize;
-                let paired = target.positions[at].coords.cast::<f64>();
-                found.count += 1;
-                found.squared_sum += (moved.coords - paired).norm_squared();
-                found.sums.add(moved.coords - origin, paired - origin, at);
-            }
+            let paired = target.positions[at as usize].coords.cast::<f64>();
+            found.count += 1;
+            found.squared_sum += (moved.coords - paired).norm_squared();
+            found
+                .sums
+                .add(moved.coords - origin, paired - origin, at as usize);
         }
         found
     });
