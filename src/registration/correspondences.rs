@@ -1,7 +1,7 @@
 //! One pass of correspondences: every source point moved by the current
 //! motion, paired with its nearest target point within the correspondence
 //! distance, and the sums a registration step needs gathered on the way,
-//! without storing the pairs.
+//! keeping no more than one work unit's pairs at a time.
 //!
 //! The sums are taken in a frame centred on the target's centroid, so a
 //! scene far from the origin loses nothing to cancellation, per work unit
