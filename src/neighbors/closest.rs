@@ -159,11 +159,12 @@ impl NeighborIndex<'_> {
 
     /// The smallest sort key within the squared distance `threshold` of
     /// `query`, from the blocks of 2 cells up to [`MAX_BLOCK_RADIUS`]
-    /// around its cell (the block of 1 cell was measured by [`BlockCopy`]) (`Some(None)` when a block shows there
-    /// is none); `None` when no block settles it. A block settles it when
-    /// its nearest is surely nearer than any point outside it, or when it
-    /// holds the whole ball. One running minimum, no list: a correspondence
-    /// needs one neighbour.
+    /// around its cell, those of 1 cell that [`BlockCopy`] measures having
+    /// left it open (`Some(None)` when a block shows there is none); `None`
+    /// when no block settles it. A block settles it when its nearest is
+    /// surely nearer than any point outside it, or when it holds the whole
+    /// ball. One running minimum, no list: a correspondence needs one
+    /// neighbour.
     fn nearest_in_blocks(
         &self,
         query: [f32; 3],

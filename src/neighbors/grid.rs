@@ -189,7 +189,8 @@ impl NeighborGrid {
     }
 
     /// The positions of the points in the cells with keys `start..end` (one
-    /// row of a block), found from the row's `cursor`, which moves to the
+    /// row of a block), read from the table of first cells when the grid
+    /// has one, else found from the row's `cursor`, which moves to the
     /// first of those cells.
     #[inline(always)]
     pub(crate) fn row_run(&self, cursor: &mut Option<usize>, start: u64, end: u64) -> std::ops::Range<usize> {

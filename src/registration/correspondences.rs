@@ -111,7 +111,8 @@ impl<S> Pass<S> {
 /// `distance` (inclusive). The moved points are visited in the order of the
 /// target's grid cells they fall in, so that consecutive queries share
 /// their cells' blocks; the sums follow that order, which depends only on
-/// the inputs.
+/// the inputs. `previous` is the order of the pass before (see
+/// [`NeighborIndex::query_order`]).
 ///
 /// # Errors
 /// [`crate::Error::InvalidParameter`] naming `point` when a moved point is
