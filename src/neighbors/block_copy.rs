@@ -10,8 +10,7 @@
 
 use crate::kernel::simd;
 use crate::neighbors::grid::NeighborGrid;
-use crate::neighbors::ranking::{Scratch, key_of};
-use crate::neighbors::search::{inside_distance, squared_limit};
+use crate::neighbors::ranking::Scratch;
 
 /// Lanes of the running (distance, index) minimum: whole AVX2 vectors of
 /// f32 distances and u32 indices.
@@ -33,33 +32,36 @@ pub(crate) struct BlockCopy {
 }
 
 impl BlockCopy {
-    /// The smallest sort key (squared distance, then index) within the
-    /// squared distance `threshold` of `query` among the points of the block
-    /// around `cell`, when the block settles it: `Some(None)` when it shows
-    /// there is none, `None` when points outside it might be nearer. The
-    /// same answer and the same settling rule as the block of 1 cell of the
-    /// row-by-row measure.
-    pub(crate) fn nearest(
+    /// The smallest squared distance from `query` among the points of the
+    /// block around `cell` of `grid`, with the lowest index at that
+    /// distance (infinity and `u32::MAX` for an empty block), measured as
+    /// the ranking measures. The block is copied first unless it is this
+    /// one's already.
+    pub(crate) fn lowest_key(
         &mut self,
         grid: &NeighborGrid,
         cell: [u64; 3],
         query: [f32; 3],
-        threshold: f32,
         blocks: &mut Scratch,
-    ) -> Option<Option<u64>> {
+    ) -> (f32, u32) {
         self.copy(grid, cell, blocks);
         let [xs, ys, zs] = &self.columns;
-        let (nearest, index) = simd::dispatch(LowestKey {
+        simd::dispatch(LowestKey {
             columns: [xs, ys, zs],
             ids: &self.ids,
             query,
-        });
-        let best = (nearest <= threshold).then(|| key_of(nearest, index));
-        // Settled when nothing outside the block can be nearer than its
-        // nearest, or, with none within the ball, when the ball lies inside.
-        let reach = if best.is_some() { nearest } else { threshold };
-        let surely_inside = squared_limit(inside_distance(query, &self.faces).max(0.0));
-        (self.covers_grid || reach <= surely_inside).then_some(best)
+        })
+    }
+
+    /// The planes bounding the copied block (as
+    /// [`NeighborGrid::block_faces`]).
+    pub(crate) fn faces(&self) -> &[(f64, f64); 3] {
+        &self.faces
+    }
+
+    /// Whether the copied block holds the whole grid.
+    pub(crate) fn covers_grid(&self) -> bool {
+        self.covers_grid
     }
 
     /// Makes this the copy of the block around `cell` of `grid` (kept when

@@ -84,6 +84,27 @@ fn run_minimum(columns: [&[f32]; 3], query: [f32; 3]) -> f32 {
     minimum
 }
 
+/// A block's answer to a nearest-within query, when it settles it: the
+/// sort key of its nearest point from `query` (squared distance `nearest`,
+/// the lowest index at that distance from `lowest`) when that is within
+/// the squared `threshold`, else `Some(None)`. The block, bounded by
+/// `faces`, settles the query when nothing outside it can be nearer than
+/// its nearest or, with none within the ball, when the ball lies inside;
+/// and always when it `covers_grid`. `None` when it does not.
+fn settled_by_block(
+    query: [f32; 3],
+    threshold: f32,
+    nearest: f32,
+    lowest: impl FnOnce() -> u32,
+    faces: &[(f64, f64); 3],
+    covers_grid: bool,
+) -> Option<Option<u64>> {
+    let best = (nearest <= threshold).then(|| key_of(nearest, lowest()));
+    let reach = if best.is_some() { nearest } else { threshold };
+    let surely_inside = squared_limit(inside_distance(query, faces).max(0.0));
+    (covers_grid || reach <= surely_inside).then_some(best)
+}
+
 /// Reusable buffers of one task's nearest-within queries.
 #[derive(Default)]
 pub(crate) struct ClosestScratch {
@@ -140,9 +161,16 @@ impl NeighborIndex<'_> {
             found,
         } = buffers;
         let cell = self.grid.cell_of(query);
-        let settled = near
-            .nearest(&self.grid, cell, query, threshold, blocks)
-            .or_else(|| self.nearest_in_blocks(query, threshold, blocks, minima));
+        let (nearest, lowest) = near.lowest_key(&self.grid, cell, query, blocks);
+        let settled = settled_by_block(
+            query,
+            threshold,
+            nearest,
+            || lowest,
+            near.faces(),
+            near.covers_grid(),
+        )
+        .or_else(|| self.nearest_in_blocks(query, cell, threshold, blocks, minima));
         let key = match settled {
             Some(key) => key,
             None => {
@@ -159,20 +187,18 @@ impl NeighborIndex<'_> {
 
     /// The smallest sort key within the squared distance `threshold` of
     /// `query`, from the blocks of 2 cells up to [`MAX_BLOCK_RADIUS`]
-    /// around its cell, those of 1 cell that [`BlockCopy`] measures having
-    /// left it open (`Some(None)` when a block shows there is none); `None`
-    /// when no block settles it. A block settles it when its nearest is
-    /// surely nearer than any point outside it, or when it holds the whole
-    /// ball. One running minimum, no list: a correspondence needs one
-    /// neighbour.
+    /// around its `cell`, those of 1 cell that [`BlockCopy`] measures
+    /// having left it open, as [`settled_by_block`] judges each; `None`
+    /// when none settles it. One running minimum, no list: a
+    /// correspondence needs one neighbour.
     fn nearest_in_blocks(
         &self,
         query: [f32; 3],
+        cell: [u64; 3],
         threshold: f32,
         blocks: &mut Scratch,
         minima: &mut Vec<f32>,
     ) -> Option<Option<u64>> {
-        let cell = self.grid.cell_of(query);
         let [xs, ys, zs] = self.grid.columns();
         let ids = self.grid.ids();
         for block in 2..=MAX_BLOCK_RADIUS {
@@ -183,25 +209,27 @@ impl NeighborIndex<'_> {
                 query,
                 minima,
             });
-            let best = (nearest <= threshold).then(|| {
-                let lowest = runs
-                    .iter()
+            let lowest = || {
+                runs.iter()
                     .zip(minima.iter())
                     .filter(|&(_, &minimum)| minimum == nearest)
                     .flat_map(|(run, _)| run.clone())
                     .filter(|&at| squared_distance([xs[at], ys[at], zs[at]], query) == nearest)
                     .map(|at| ids[at])
                     .min()
-                    .expect("the minimum was found among these points");
-                key_of(nearest, lowest)
-            });
-            // Settled when nothing outside the block can be nearer than its
-            // nearest, or, with none within the ball, when the ball lies inside.
-            let reach = if best.is_some() { nearest } else { threshold };
-            let surely_inside =
-                squared_limit(inside_distance(query, &self.grid.block_faces(cell, block)).max(0.0));
-            if self.grid.block_covers_grid(cell, block) || reach <= surely_inside {
-                return Some(best);
+                    .expect("the minimum was found among these points")
+            };
+            let faces = self.grid.block_faces(cell, block);
+            let settled = settled_by_block(
+                query,
+                threshold,
+                nearest,
+                lowest,
+                &faces,
+                self.grid.block_covers_grid(cell, block),
+            );
+            if settled.is_some() {
+                return settled;
             }
         }
         None
