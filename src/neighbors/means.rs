@@ -2,9 +2,13 @@
 //!
 //! A grid with cells of about twice the typical k-th neighbour distance
 //! answers nearly every point from the 3 x 3 x 3 cells around it, then from
-//! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; a second,
-//! coarser grid of whole cells sized for the points still pending (isolated
-//! ones) answers those, widening its search while few remain; a `kiddo` k-d
+//! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; the
+//! points of blocks many times denser than typical go first to a finer grid
+//! of their own region ([`crate::neighbors::dense`]); a coarser grid of
+//! whole cells sized for the points still pending (isolated ones) answers
+//! those, widening its search while few remain, and when many remain a
+//! grid coarser still, sized for them (a lidar's far returns are far
+//! sparser than its mid-range, which sized the first); a `kiddo` k-d
 //! tree answers whatever is left (clouds of very uneven density) and the
 //! points whose block held too many points to measure (an outlier beside a
 //! dense object, whose coarse cell holds the object), unless so few are
@@ -14,6 +18,7 @@
 //! path found it, and none depends on the thread count.
 
 use crate::error::Result;
+use crate::neighbors::dense::{CROWDED_BLOCK, search_crowded_blocks};
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::scale::typical_kth_distance;
 use crate::neighbors::search::{MAX_CANDIDATES, Pending, Slot, search};
@@ -31,6 +36,10 @@ const COARSE_CELLS: f64 = 1.5;
 /// At most this many pending points are searched ever wider on the coarse
 /// grid; more go to the k-d tree.
 const WIDENING_LIMIT: usize = 1024;
+
+/// At most this many grids of whole cells are sized for the pending
+/// points, each coarser than the last.
+const COARSE_LEVELS: usize = 4;
 
 /// At most this many points left for the k-d tree are searched instead on
 /// the coarse grid with no cap on a block's points: building the tree over
@@ -57,27 +66,36 @@ pub(crate) fn mean_neighbor_distances(
     high: [f64; 3],
     k: usize,
 ) -> Result<NeighborMeans> {
-    means_with_cap(points, low, high, k, MAX_CANDIDATES)
+    means_with_cap(points, low, high, k, (MAX_CANDIDATES, CROWDED_BLOCK * (k + 1)))
 }
 
 /// [`mean_neighbor_distances`] measuring blocks of at most `max_candidates`
-/// points (the tests lower it to reach every path on small clouds).
+/// points and taking blocks of more than `crowded` points to a finer grid
+/// (the tests lower both to reach every path on small clouds).
 fn means_with_cap(
     points: &[[f32; 3]],
     low: [f64; 3],
     high: [f64; 3],
     k: usize,
-    max_candidates: usize,
+    (max_candidates, crowded): (usize, usize),
 ) -> Result<NeighborMeans> {
     let means = MeanSlots::new(points.len());
     let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
     let fine = NeighborGrid::new(points, low, high, fine_size);
-    let everything: Vec<u32> = (0..points.len() as u32).collect();
-    let first = search(&fine, &everything, (k, 1, max_candidates), &means, Slot::Position);
+    let everything = search_crowded_blocks(&fine, k, (max_candidates, crowded), &means);
+    let first = search(
+        &fine,
+        &everything,
+        (k, 1, max_candidates),
+        f64::INFINITY,
+        &means,
+        Slot::Position,
+    );
     let second = search(
         &fine,
         &first.crowded,
         (k, 2, max_candidates),
+        f64::INFINITY,
         &means,
         Slot::Position,
     );
@@ -102,11 +120,12 @@ fn means_with_cap(
     })
 }
 
-/// Searches a grid of whole cells of `fine` sized for the `pending` points
-/// (positions in `fine`, ascending), widening while few remain; records the
-/// means it finds and returns the positions in `fine` it leaves for the
-/// k-d tree. The `overfull` points (positions in `fine`, ascending) are
-/// searched there too when they and the points left are few enough.
+/// Searches grids of whole cells of `fine` sized for the `pending` points
+/// (positions in `fine`, ascending), widening while few remain and sizing a
+/// coarser grid for those left when many are; records the means it finds
+/// and returns the positions in `fine` it leaves for the k-d tree. The
+/// `overfull` points (positions in `fine`, ascending) are searched too when
+/// they and the points left are few enough.
 fn search_coarser(
     points: &[[f32; 3]],
     fine: &NeighborGrid,
@@ -114,21 +133,57 @@ fn search_coarser(
     (k, max_candidates): (usize, usize),
     means: &MeanSlots,
 ) -> Vec<u32> {
-    let coarse_size = if pending.len() > k {
-        let sparse: Vec<[f32; 3]> = pending
-            .iter()
-            .map(|&position| points[fine.ids()[position as usize] as usize])
-            .collect();
-        typical_kth_distance(&sparse, k) * COARSE_CELLS
-    } else {
-        fine.cell_size * 4.0
-    };
-    let coarse = fine.coarsened((coarse_size / fine.cell_size).round().max(2.0) as u64);
-    let mut queries = grid_positions(&coarse, pending);
-    let mut overfull = grid_positions(&coarse, overfull);
+    let mut pending = pending.to_vec();
+    let mut overfull = overfull.to_vec();
+    let mut factor = 1;
+    for _ in 0..COARSE_LEVELS {
+        let size = if pending.len() > k {
+            let sparse: Vec<[f32; 3]> = pending
+                .iter()
+                .map(|&position| points[fine.ids()[position as usize] as usize])
+                .collect();
+            typical_kth_distance(&sparse, k) * COARSE_CELLS
+        } else {
+            fine.cell_size * 4.0
+        };
+        factor = ((size / fine.cell_size).round() as u64).max(2 * factor);
+        let coarse = fine.coarsened(factor);
+        let widened = widen(&coarse, (&pending, &overfull), (k, max_candidates), means);
+        (pending, overfull) = (widened.left, widened.overfull);
+        if !widened.stalled {
+            break;
+        }
+    }
+    pending.extend(overfull);
+    pending
+}
+
+/// What [`widen`] leaves, as positions in the grid coarsened from.
+struct Widened {
+    /// The queries not answered.
+    left: Vec<u32>,
+    /// Those whose blocks held too many points.
+    overfull: Vec<u32>,
+    /// Whether it stopped with too many queries left to widen further
+    /// (rather than with none left or the whole grid searched).
+    stalled: bool,
+}
+
+/// Searches `coarse` around the `queries` (positions in the grid it was
+/// coarsened from) ever wider while few remain; the `overfull` ones
+/// (positions likewise) only once they and the others are few enough to
+/// measure without a cap on a block's points.
+fn widen(
+    coarse: &NeighborGrid,
+    (queries, overfull): (&[u32], &[u32]),
+    (k, max_candidates): (usize, usize),
+    means: &MeanSlots,
+) -> Widened {
+    let mut queries = grid_positions(coarse, queries);
+    let mut overfull = grid_positions(coarse, overfull);
     let widest = coarse.dims.into_iter().max().unwrap_or(1);
     let mut radius = 1;
-    loop {
+    let stalled = loop {
         let cap = if queries.len() + overfull.len() <= TOO_FEW_FOR_TREE {
             queries.append(&mut overfull);
             queries.sort_unstable();
@@ -136,27 +191,38 @@ fn search_coarser(
         } else {
             max_candidates
         };
-        if queries.is_empty() || (radius > 2 && queries.len() > WIDENING_LIMIT) {
-            break;
+        if queries.is_empty() {
+            break false;
         }
-        let (retry, too_many) =
-            search(&coarse, &queries, (k, radius, cap), means, Slot::Id).into_retry_and_overfull();
+        if radius > 2 && queries.len() > WIDENING_LIMIT {
+            break true;
+        }
+        let (retry, too_many) = search(coarse, &queries, (k, radius, cap), f64::INFINITY, means, Slot::Id)
+            .into_retry_and_overfull();
         queries = retry;
         overfull.extend(too_many);
         if radius >= widest {
-            break;
+            break false;
         }
         radius = if radius < 2 {
             radius + 1
         } else {
             (radius * 2).min(widest)
         };
+    };
+    let in_fine = |positions: Vec<u32>| {
+        let mut fine: Vec<u32> = positions
+            .into_iter()
+            .map(|position| coarse.ids()[position as usize])
+            .collect();
+        fine.sort_unstable();
+        fine
+    };
+    Widened {
+        left: in_fine(queries),
+        overfull: in_fine(overfull),
+        stalled,
     }
-    queries
-        .iter()
-        .chain(&overfull)
-        .map(|&position| coarse.ids()[position as usize])
-        .collect()
 }
 
 /// The positions in `grid`'s order of the points whose ids are `ids`,
@@ -226,18 +292,32 @@ mod tests {
             })
     }
 
+    /// The uneven cloud with a knot a hundredth of its patch's width holding
+    /// as many points again: its blocks are crowded on the patch's grid.
+    fn knotted_cloud() -> impl Strategy<Value = Vec<[f32; 3]>> {
+        (
+            uneven_cloud(),
+            prop::collection::vec(prop::array::uniform3(0.2f32..0.22), 0..500),
+        )
+            .prop_map(|(mut points, knot)| {
+                points.extend(knot);
+                points
+            })
+    }
+
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(48))]
 
         #[test]
         fn grid_means_are_the_brute_force_means_bit_for_bit(
-            points in uneven_cloud(),
+            points in knotted_cloud(),
             k in 1usize..24,
             max_candidates in prop_oneof![Just(MAX_CANDIDATES), 30usize..400],
+            crowded in prop_oneof![Just(usize::MAX), 30usize..300],
         ) {
             prop_assume!(points.len() > k);
             let (low, high) = bounds(&points);
-            let found = means_with_cap(&points, low, high, k, max_candidates).unwrap();
+            let found = means_with_cap(&points, low, high, k, (max_candidates, crowded)).unwrap();
             let mut means = vec![f64::NAN; points.len()];
             for (&mean, &index) in found.means.iter().zip(&found.indices) {
                 means[index as usize] = mean;

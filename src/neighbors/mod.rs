@@ -37,6 +37,7 @@ mod block_copy;
 pub(crate) mod candidates;
 pub(crate) mod centred;
 pub(crate) mod closest;
+mod dense;
 pub(crate) mod grid;
 mod hybrid;
 pub(crate) mod index;

@@ -56,21 +56,40 @@ impl Pending {
 
 /// Which slot of [`MeanSlots`] a point's mean goes to.
 #[derive(Clone, Copy)]
-pub(crate) enum Slot {
+pub(crate) enum Slot<'a> {
     /// The point's position in the grid searched.
     Position,
     /// The point's id in the grid searched (see [`NeighborGrid::ids`]).
     Id,
+    /// The entry of this list at the point's id in the grid searched (a
+    /// grid over part of a cloud, whose ids are indices into the part).
+    Through(&'a [u32]),
+}
+
+impl Slot<'_> {
+    /// The slot of the point at `position` in `grid`.
+    #[inline(always)]
+    pub(crate) fn of(self, grid: &NeighborGrid, position: u32) -> u32 {
+        match self {
+            Slot::Position => position,
+            Slot::Id => grid.ids()[position as usize],
+            Slot::Through(slots) => slots[grid.ids()[position as usize] as usize],
+        }
+    }
 }
 
 /// Searches `radius` cells around the cells of `queries` (positions in cell
 /// order, ascending) for each one's `k` nearest other points, measuring
-/// blocks of at most `max_candidates` points, records the means it finds in
-/// `means` at their `slot` and returns the positions still pending.
+/// blocks of at most `max_candidates` points and settling only answers
+/// whose k-th distance is below `bound` as well as inside the block (a grid
+/// over part of a cloud holds every point only that near its queries),
+/// records the means it finds in `means` at their `slot` and returns the
+/// positions still pending.
 pub(crate) fn search(
     grid: &NeighborGrid,
     queries: &[u32],
     (k, radius, max_candidates): (usize, u64, usize),
+    bound: f64,
     means: &MeanSlots,
     slot: Slot,
 ) -> Pending {
@@ -82,17 +101,14 @@ pub(crate) fn search(
             k,
             radius,
             max_candidates,
+            bound,
         });
         // Recorded after the search, in a loop of nothing else: a store
         // that misses the cache (a slot far from the last) held up the
         // search's own stores behind it.
         for (&position, &mean) in queries.iter().zip(&found) {
             if !mean.is_nan() {
-                let at = match slot {
-                    Slot::Position => position,
-                    Slot::Id => grid.ids()[position as usize],
-                };
-                means.set(at, mean);
+                means.set(slot.of(grid, position), mean);
             }
         }
         pending
@@ -117,6 +133,7 @@ struct SearchTask<'a> {
     k: usize,
     radius: u64,
     max_candidates: usize,
+    bound: f64,
 }
 
 /// Reusable buffers of one task.
@@ -164,7 +181,7 @@ impl Kernel for SearchTask<'_> {
                 continue;
             }
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
-            match mean_distance(query, &faces, reach, self.k, &mut scratch) {
+            match mean_distance(query, (&faces, self.bound), reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
                     *slot = mean;
                     reach = Some(farthest);
@@ -240,17 +257,18 @@ pub(crate) fn squared_limit(distance: f64) -> f32 {
 
 /// The mean distance of `query` to its `k` nearest other points among the
 /// gathered block, with the squared distance of the farthest of the k + 1
-/// nearest (itself included), or `None` when points outside the block might
-/// be nearer. `reach` is that squared distance for the previous query.
+/// nearest (itself included), or `None` when points outside the block, or
+/// beyond `bound`, might be nearer. `reach` is that squared distance for
+/// the previous query.
 #[inline(always)]
 fn mean_distance(
     query: [f32; 3],
-    faces: &[(f64, f64); 3],
+    (faces, bound): (&[(f64, f64); 3], f64),
     reach: Option<f32>,
     k: usize,
     scratch: &mut Scratch,
 ) -> Option<(f64, f32)> {
-    let limit = squared_limit(inside_distance(query, faces));
+    let limit = squared_limit(inside_distance(query, faces).min(bound));
     nearest_mean(
         &scratch.candidates,
         query,
