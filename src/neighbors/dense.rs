@@ -143,11 +143,7 @@ fn block_roles(grid: &NeighborGrid, crowded: usize) -> Vec<Role> {
     .concat();
     let mut cursors = [None; 9];
     for &(_, coordinates) in &crowded_cells {
-        for_each_block_row(grid, coordinates, &mut cursors, |run| {
-            for role in &mut roles[run] {
-                *role = Role::Near;
-            }
-        });
+        for_each_block_row(grid, coordinates, &mut cursors, |run| roles[run].fill(Role::Near));
     }
     for (cell, _) in crowded_cells {
         let run = grid.cell_starts[cell] as usize..grid.cell_starts[cell + 1] as usize;
@@ -193,8 +189,7 @@ fn extent(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neighbors::nearest;
-    use crate::neighbors::wide::Wide;
+    use crate::neighbors::means::tests::brute_force;
 
     /// A knot of points a hundred times denser than the patch around it.
     fn knot_in_a_patch() -> Vec<[f32; 3]> {
@@ -221,18 +216,10 @@ mod tests {
             .collect();
         assert!(answered.len() >= 12 * 12 * 12, "{} answered", answered.len());
         assert_eq!(answered.len() + left.len(), points.len());
+        let expected = brute_force(&points, k);
         for position in answered {
-            let query = points[grid.ids()[position] as usize];
-            let mut squared: Vec<f32> = points
-                .iter()
-                .map(|point| {
-                    let [dx, dy, dz] = [0, 1, 2].map(|axis| point[axis] - query[axis]);
-                    dx * dx + dy * dy + dz * dz
-                })
-                .collect();
-            squared.sort_by(f32::total_cmp);
-            let expected = nearest::mean_root(Wide::new(false), &squared[..=k], k);
-            assert_eq!(found[position].to_bits(), expected.to_bits());
+            let mean = expected[grid.ids()[position] as usize];
+            assert_eq!(found[position].to_bits(), mean.to_bits());
         }
     }
 
@@ -244,7 +231,7 @@ mod tests {
         let (low, high) = extent(&points);
         let grid = NeighborGrid::new(&points, low, high, 2.0);
         let means = MeanSlots::new(points.len());
-        let left = search_crowded_blocks(&grid, 6, (usize::MAX, 64 * 7), &means);
+        let left = search_crowded_blocks(&grid, 6, (usize::MAX, CROWDED_BLOCK * 7), &means);
         assert_eq!(left, (0..1000).collect::<Vec<u32>>());
     }
 }

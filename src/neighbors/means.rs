@@ -241,7 +241,7 @@ fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use nalgebra::Point3;
     use proptest::prelude::*;
 
@@ -251,7 +251,7 @@ mod tests {
     use crate::neighbors::wide::Wide;
 
     /// Every point's mean by sorting its f32 squared distances to all points.
-    fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {
+    pub(crate) fn brute_force(points: &[[f32; 3]], k: usize) -> Vec<f64> {
         points
             .iter()
             .map(|query| {
