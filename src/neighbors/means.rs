@@ -20,13 +20,25 @@
 use crate::error::Result;
 use crate::neighbors::dense::{CROWDED_BLOCK, search_crowded_blocks};
 use crate::neighbors::grid::NeighborGrid;
-use crate::neighbors::scale::typical_kth_distance;
+use crate::neighbors::ladder::{LADDER_CAP, climb};
+use crate::neighbors::scale::{typical_kth_distance, typical_kth_scale};
 use crate::neighbors::search::{MAX_CANDIDATES, Pending, Slot, search};
 use crate::neighbors::slots::MeanSlots;
 use crate::neighbors::tree::answer_with_tree;
 
 /// Cell size of the first grid, in typical k-th neighbour distances.
 const FINE_CELLS: f64 = 2.0;
+
+/// Cell size of the first grid for a cloud filling a volume (its dimension
+/// read above [`VOLUME_DIMENSION`]): a 3 x 3 x 3 block of cells of twice the
+/// k-th distance holds about fifty times the points of the k-th neighbour's
+/// ball there, against about ten on a surface, and a volume's k-th distances
+/// vary less from point to point, so smaller cells still settle nearly
+/// every point in the first block.
+const VOLUME_CELLS: f64 = 1.25;
+
+/// The dimension above which a cloud counts as filling a volume.
+const VOLUME_DIMENSION: f64 = 2.5;
 
 /// Cell size of the second grid, in the pending points' typical k-th
 /// neighbour distance among themselves (an overestimate), rounded to a
@@ -80,7 +92,13 @@ fn means_with_cap(
     (max_candidates, crowded): (usize, usize),
 ) -> Result<NeighborMeans> {
     let means = MeanSlots::new(points.len());
-    let fine_size = typical_kth_distance(points, k) * FINE_CELLS;
+    let scale = typical_kth_scale(points, k);
+    let cells = if scale.dimension > VOLUME_DIMENSION {
+        VOLUME_CELLS
+    } else {
+        FINE_CELLS
+    };
+    let fine_size = scale.distance * cells;
     let fine = NeighborGrid::new(points, low, high, fine_size);
     let everything = search_crowded_blocks(&fine, k, (max_candidates, crowded), &means);
     let first = search(
@@ -108,7 +126,17 @@ fn means_with_cap(
     let left = if pending.is_empty() && overfull.is_empty() {
         Vec::new()
     } else {
-        search_coarser(points, &fine, (&pending, &overfull), (k, max_candidates), &means)
+        let coarser = search_coarser(points, &fine, (&pending, &overfull), (k, max_candidates), &means);
+        let ladder_cap = max_candidates.saturating_mul(LADDER_CAP);
+        let mut left = climb(
+            &fine,
+            coarser.overfull,
+            coarser.first_factor,
+            (k, ladder_cap),
+            &means,
+        );
+        left.extend(coarser.left);
+        left
     };
     let indices = fine.into_ids();
     if !left.is_empty() {
@@ -120,22 +148,34 @@ fn means_with_cap(
     })
 }
 
+/// What [`search_coarser`] leaves, as positions in the fine grid.
+struct Coarser {
+    /// The points it could not settle.
+    left: Vec<u32>,
+    /// Those whose blocks held too many points to measure.
+    overfull: Vec<u32>,
+    /// How many fine cells along each axis the first coarse grid's cells
+    /// span.
+    first_factor: u64,
+}
+
 /// Searches grids of whole cells of `fine` sized for the `pending` points
 /// (positions in `fine`, ascending), widening while few remain and sizing a
 /// coarser grid for those left when many are; records the means it finds
-/// and returns the positions in `fine` it leaves for the k-d tree. The
-/// `overfull` points (positions in `fine`, ascending) are searched too when
-/// they and the points left are few enough.
+/// and returns the positions in `fine` it leaves. The `overfull` points
+/// (positions in `fine`, ascending) are searched too when they and the
+/// points left are few enough.
 fn search_coarser(
     points: &[[f32; 3]],
     fine: &NeighborGrid,
     (pending, overfull): (&[u32], &[u32]),
     (k, max_candidates): (usize, usize),
     means: &MeanSlots,
-) -> Vec<u32> {
+) -> Coarser {
     let mut pending = pending.to_vec();
     let mut overfull = overfull.to_vec();
     let mut factor = 1;
+    let mut first_factor = None;
     for _ in 0..COARSE_LEVELS {
         let size = if pending.len() > k {
             let sparse: Vec<[f32; 3]> = pending
@@ -147,6 +187,7 @@ fn search_coarser(
             fine.cell_size * 4.0
         };
         factor = ((size / fine.cell_size).round() as u64).max(2 * factor);
+        first_factor.get_or_insert(factor);
         let coarse = fine.coarsened(factor);
         let widened = widen(&coarse, (&pending, &overfull), (k, max_candidates), means);
         (pending, overfull) = (widened.left, widened.overfull);
@@ -154,8 +195,11 @@ fn search_coarser(
             break;
         }
     }
-    pending.extend(overfull);
-    pending
+    Coarser {
+        left: pending,
+        overfull,
+        first_factor: first_factor.unwrap_or(factor),
+    }
 }
 
 /// What [`widen`] leaves, as positions in the grid coarsened from.
@@ -227,7 +271,7 @@ fn widen(
 
 /// The positions in `grid`'s order of the points whose ids are `ids`,
 /// ascending.
-fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
+pub(crate) fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
     if ids.is_empty() {
         return Vec::new();
     }

@@ -41,6 +41,7 @@ mod dense;
 pub(crate) mod grid;
 mod hybrid;
 pub(crate) mod index;
+mod ladder;
 pub(crate) mod lists;
 pub(crate) mod means;
 pub(crate) mod nearest;

@@ -26,11 +26,28 @@ const QUERIES: usize = 256;
 /// The median distance from a point to its `k`-th nearest other point in
 /// `points` (finite, at least `k + 1` of them), estimated.
 pub(crate) fn typical_kth_distance(points: &[[f32; 3]], k: usize) -> f64 {
+    typical_kth_scale(points, k).distance
+}
+
+/// What [`typical_kth_scale`] estimates.
+pub(crate) struct Scale {
+    /// The median k-th neighbour distance.
+    pub(crate) distance: f64,
+    /// The dimension read off the subsamples, between 2 and 3 (2 when the
+    /// cloud is too small to read it).
+    pub(crate) dimension: f64,
+}
+
+/// [`typical_kth_distance`] with the dimension it extrapolated by.
+pub(crate) fn typical_kth_scale(points: &[[f32; 3]], k: usize) -> Scale {
     let large = (4 * SMALL_SAMPLE).min(points.len());
     let small = SMALL_SAMPLE.min(points.len());
     let near_large = median_kth_distance(points, large, k);
     if large == points.len() {
-        return near_large;
+        return Scale {
+            distance: near_large,
+            dimension: 2.0,
+        };
     }
     let near_small = median_kth_distance(points, small, k);
     let inverse_dimension = if near_large > 0.0 && near_small > near_large {
@@ -38,7 +55,10 @@ pub(crate) fn typical_kth_distance(points: &[[f32; 3]], k: usize) -> f64 {
     } else {
         0.5
     };
-    near_large * (large as f64 / points.len() as f64).powf(inverse_dimension)
+    Scale {
+        distance: near_large * (large as f64 / points.len() as f64).powf(inverse_dimension),
+        dimension: 1.0 / inverse_dimension,
+    }
 }
 
 /// The median k-th neighbour distance within an evenly strided subsample
