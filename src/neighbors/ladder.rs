@@ -100,3 +100,43 @@ fn settle_on(
         in_fine(&[&near.overfull, &wider.overfull]),
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::neighbors::means::tests::brute_force;
+
+    /// A plate of 40 x 40 points one apart and, above its middle, points
+    /// rising from 3 to 60 above it: their k nearest are on the plate, ever
+    /// farther than a fine block reaches.
+    fn plate_and_pixels() -> (Vec<[f32; 3]>, usize) {
+        let mut points: Vec<[f32; 3]> = (0..1600)
+            .map(|index| [(index % 40) as f32, (index / 40) as f32, 0.0])
+            .collect();
+        points.extend((0..20).map(|step| [19.5, 20.25, 3.0 + 3.0 * step as f32]));
+        (points, 1600)
+    }
+
+    #[test]
+    fn pixels_above_a_plate_climb_to_the_brute_force_means() {
+        let (points, plate) = plate_and_pixels();
+        let k = 8;
+        let low = [0.0, 0.0, 0.0];
+        let high = [39.0, 39.0, 60.0];
+        let fine = NeighborGrid::new(&points, low, high, 2.0);
+        let pixels: Vec<u32> = (0..points.len() as u32)
+            .filter(|&position| fine.ids()[position as usize] as usize >= plate)
+            .collect();
+        for cap in [60, 400, usize::MAX] {
+            let means = MeanSlots::new(points.len());
+            let left = climb(&fine, pixels.clone(), 8, (k, cap), &means);
+            assert!(left.is_empty(), "cap {cap}: {} left", left.len());
+            let found = means.into_means();
+            let expected = brute_force(&points, k);
+            for &position in &pixels {
+                let mean = expected[fine.ids()[position as usize] as usize];
+                assert_eq!(found[position as usize].to_bits(), mean.to_bits(), "cap {cap}");
+            }
+        }
+    }
+}

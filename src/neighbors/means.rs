@@ -1,21 +1,22 @@
 //! Every point's mean distance to its k nearest other points.
 //!
 //! A grid with cells of about twice the typical k-th neighbour distance
-//! answers nearly every point from the 3 x 3 x 3 cells around it, then from
-//! 5 x 5 x 5 those whose 3 x 3 x 3 cells held more than k points; the
-//! points of blocks many times denser than typical go first to a finer grid
-//! of their own region ([`crate::neighbors::dense`]); a coarser grid of
-//! whole cells sized for the points still pending (isolated ones) answers
-//! those, widening its search while few remain, and when many remain a
-//! grid coarser still, sized for them (a lidar's far returns are far
-//! sparser than its mid-range, which sized the first); a `kiddo` k-d
-//! tree answers whatever is left (clouds of very uneven density) and the
-//! points whose block held too many points to measure (an outlier beside a
-//! dense object, whose coarse cell holds the object), unless so few are
-//! left that measuring them costs less than building the tree. Every
-//! path measures the same f32 distances and sums them the same way
-//! ([`nearest::mean_root`]), so a point's mean does not depend on which
-//! path found it, and none depends on the thread count.
+//! (1.25 times in a cloud filling a volume) answers nearly every point from
+//! the 3 x 3 x 3 cells around it, then from 5 x 5 x 5 those whose 3 x 3 x 3
+//! cells held more than k points. Before that, the points of blocks many
+//! times denser than typical go to a finer grid of their own region
+//! ([`crate::neighbors::dense`]). A coarser grid of whole cells sized for
+//! the points still pending (isolated ones) answers those, widening its
+//! search while few remain, and when many remain a grid coarser still,
+//! sized for them (a lidar's far returns are far sparser than its
+//! mid-range, which sized the first). The points whose coarse block held
+//! too many points to measure (an outlier beside a dense object, whose
+//! coarse cell holds the object) climb grids of doubling cells
+//! ([`crate::neighbors::ladder`]). A `kiddo` k-d tree answers whatever is
+//! left (clouds of very uneven density). Every path measures the same f32
+//! distances and sums them the same way ([`nearest::mean_root`]), so a
+//! point's mean does not depend on which path found it, and none depends on
+//! the thread count.
 
 use crate::error::Result;
 use crate::neighbors::dense::{CROWDED_BLOCK, search_crowded_blocks};
@@ -45,8 +46,8 @@ const VOLUME_DIMENSION: f64 = 2.5;
 /// whole number of first-grid cells.
 const COARSE_CELLS: f64 = 1.5;
 
-/// At most this many pending points are searched ever wider on the coarse
-/// grid; more go to the k-d tree.
+/// At most this many pending points are searched ever wider on a coarse
+/// grid; more go to a grid coarser still, sized for them.
 const WIDENING_LIMIT: usize = 1024;
 
 /// At most this many grids of whole cells are sized for the pending
