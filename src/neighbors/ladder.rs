@@ -7,18 +7,13 @@
 //! sized for the isolated points, puts much of the part in its block. Grids
 //! of whole fine cells two, four, eight, ... times as large, each searched
 //! one and two cells around, settle most of them with blocks that hold a
-//! small piece of the part, measured with a higher cap on a block's points
-//! than the other grids (the k-d tree they would otherwise go to is built
-//! over every point of the cloud).
+//! small piece of the part (the k-d tree they would otherwise go to is
+//! built over every point of the cloud).
 
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::means::grid_positions;
 use crate::neighbors::search::{Slot, search};
 use crate::neighbors::slots::MeanSlots;
-
-/// The ladder measures blocks of up to this many times the other grids'
-/// cap on a block's points.
-pub(crate) const LADDER_CAP: usize = 8;
 
 /// At most this many points whose blocks held more than the ladder's cap
 /// are measured without a cap, each on the grid where its block overflowed,

@@ -21,7 +21,7 @@
 use crate::error::Result;
 use crate::neighbors::dense::{CROWDED_BLOCK, search_crowded_blocks};
 use crate::neighbors::grid::NeighborGrid;
-use crate::neighbors::ladder::{LADDER_CAP, climb};
+use crate::neighbors::ladder::climb;
 use crate::neighbors::scale::{typical_kth_distance, typical_kth_scale};
 use crate::neighbors::search::{MAX_CANDIDATES, Pending, Slot, search};
 use crate::neighbors::slots::MeanSlots;
@@ -49,6 +49,14 @@ const COARSE_CELLS: f64 = 1.5;
 /// At most this many pending points are searched ever wider on a coarse
 /// grid; more go to a grid coarser still, sized for them.
 const WIDENING_LIMIT: usize = 1024;
+
+/// The grids coarser than the first measure blocks of up to this many
+/// times the first grid's cap on a block's points: their queries are
+/// isolated points, mostly one to a block, and what such a query does not
+/// settle goes on to a coarser grid or to the k-d tree over the whole
+/// cloud. A flying pixel above a table settles on the coarse grid with a
+/// block of tens of thousands of the table's points.
+const COARSE_CAP: usize = 8;
 
 /// At most this many grids of whole cells are sized for the pending
 /// points, each coarser than the last.
@@ -127,13 +135,13 @@ fn means_with_cap(
     let left = if pending.is_empty() && overfull.is_empty() {
         Vec::new()
     } else {
-        let coarser = search_coarser(points, &fine, (&pending, &overfull), (k, max_candidates), &means);
-        let ladder_cap = max_candidates.saturating_mul(LADDER_CAP);
+        let coarse_cap = max_candidates.saturating_mul(COARSE_CAP);
+        let coarser = search_coarser(points, &fine, (&pending, &overfull), (k, coarse_cap), &means);
         let mut left = climb(
             &fine,
             coarser.overfull,
             coarser.first_factor,
-            (k, ladder_cap),
+            (k, coarse_cap),
             &means,
         );
         left.extend(coarser.left);
