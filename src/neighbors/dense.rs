@@ -45,6 +45,15 @@ pub(crate) fn search_crowded_blocks(
     means: &MeanSlots,
 ) -> Vec<u32> {
     let everything = || (0..grid.ids().len() as u32).collect();
+    let fullest = grid
+        .cell_starts
+        .windows(2)
+        .map(|cell| cell[1] - cell[0])
+        .max()
+        .unwrap_or(0) as usize;
+    if fullest.saturating_mul(27) <= crowded {
+        return everything();
+    }
     let roles = block_roles(grid, crowded);
     let region: Vec<u32> = (0..roles.len() as u32)
         .filter(|&position| roles[position as usize] != Role::Outside)
