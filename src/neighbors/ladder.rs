@@ -24,23 +24,26 @@ const UNCAPPED_AT_MOST: usize = 1024;
 /// Searches the `queries` (positions in `fine`) on grids of whole cells of
 /// `fine` coarsened by two, four, ... up to `top` times (the first coarse
 /// grid's factor), and on while few are left until one cell spans the
-/// grid, measuring blocks of at most `cap` points; records the means it finds and returns the
-/// positions in `fine` it leaves for the k-d tree: those no grid settled,
-/// and those whose block held more than `cap` points unless few enough to
-/// measure without a cap.
+/// grid, measuring blocks of at most `cap` points; records the means it
+/// finds and returns the positions in `fine` it leaves for the k-d tree:
+/// those no grid settled, and those whose block held more than `cap`
+/// points unless few enough to measure without a cap.
 pub(crate) fn climb(
     fine: &NeighborGrid,
-    queries: Vec<u32>,
+    mut queries: Vec<u32>,
     top: u64,
     (k, cap): (usize, usize),
     means: &MeanSlots,
 ) -> Vec<u32> {
-    let mut queries = queries;
     let mut overflowed: Vec<(u64, Vec<u32>)> = Vec::new();
     let widest = fine.dims.into_iter().max().unwrap_or(1);
+    // Past the first coarse grid's factor only while few enough are left to
+    // measure without a cap: each grid costs a pass over every point, worth
+    // it for a few queries only when it spares them the k-d tree's build.
+    let goes_on =
+        |left: usize, factor: u64| factor <= top || (left <= UNCAPPED_AT_MOST && factor < 2 * widest);
     let mut factor = 2;
-    while !queries.is_empty() && (factor <= top || (queries.len() <= UNCAPPED_AT_MOST && factor < 2 * widest))
-    {
+    while !queries.is_empty() && goes_on(queries.len(), factor) {
         let grid = fine.coarsened(factor);
         let (unsettled, overfull) = settle_on(&grid, &queries, (k, cap), means);
         if !overfull.is_empty() {
