@@ -1,18 +1,18 @@
-//! DBSCAN (Ester, Kriegel, Sander and Xu 1996) on the neighbour index, in
-//! three parallel passes whose outcome does not depend on their order:
-//! which points are core, the connected parts of the core points, and the
-//! cluster each border point joins.
+//! DBSCAN (Ester, Kriegel, Sander and Xu 1996) in three parallel passes
+//! whose outcome does not depend on their order: which points are core, the
+//! connected parts of the core points, and the cluster each border point
+//! joins. On a grid of cells whose diagonal is the radius
+//! ([`super::cells`]) where the cloud's extent allows one; else on the
+//! neighbour index, whose searches find the same neighbours.
 
-use std::sync::atomic::{AtomicU32, Ordering};
-
+use super::cells::labels_on_cells;
+use super::parts::{self, NOISE};
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
 use crate::neighbors::batch::Neighborhood;
+use crate::neighbors::centred::Centred;
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::QuerySelf;
-
-/// No cluster: noise, or a core point's part before numbering.
-const NOISE: u32 = u32::MAX;
 
 /// DBSCAN's two parameters, for [`PointCloud::dbscan_labels`] and
 /// [`PointCloud::dbscan_clusters`].
@@ -90,6 +90,25 @@ impl PointCloud {
     /// ```
     pub fn dbscan_labels(&self, dbscan: &Dbscan) -> Result<Vec<Option<usize>>> {
         dbscan.check()?;
+        NeighborIndex::check_cloud(self.positions())?;
+        let centred = Centred::of(self.positions())?;
+        let numbers = match labels_on_cells(&centred, dbscan.max_distance, dbscan.min_points) {
+            Some(numbers) => numbers,
+            None => {
+                drop(centred);
+                self.labels_by_index(dbscan)?
+            }
+        };
+        Ok(numbers
+            .into_iter()
+            .map(|number| (number != NOISE).then_some(number as usize))
+            .collect())
+    }
+
+    /// [`PointCloud::dbscan_labels`]'s numbers ([`NOISE`] for noise) from
+    /// the neighbour index's searches: for clouds whose extent is too large
+    /// against the radius for a grid of cells that small.
+    pub(super) fn labels_by_index(&self, dbscan: &Dbscan) -> Result<Vec<u32>> {
         let index = NeighborIndex::new(self)?;
         let around = Neighborhood::Within {
             radius: dbscan.max_distance,
@@ -105,37 +124,18 @@ impl PointCloud {
         let core = index.map_each(nearest, QuerySelf::Included, |_, neighbors| {
             neighbors.len() >= dbscan.min_points
         })?;
-        // Union by lowest index: every link hangs the larger root under the
-        // smaller, so each part's root ends as its lowest core index
-        // whatever order the parallel passes link in.
-        let parent: Vec<AtomicU32> = (0..self.len() as u32).map(AtomicU32::new).collect();
+        let parent = parts::singletons(self.len());
         index.map_each_where(
             around,
             QuerySelf::Excluded,
             |point| core[point],
             |point, neighbors| {
                 for neighbor in neighbors.iter().filter(|n| core[n.index as usize]) {
-                    link(&parent, point as u32, neighbor.index);
+                    parts::link(&parent, point as u32, neighbor.index);
                 }
             },
         )?;
-        let roots: Vec<u32> = (0..self.len() as u32)
-            .map(|point| {
-                if core[point as usize] {
-                    root(&parent, point)
-                } else {
-                    NOISE
-                }
-            })
-            .collect();
-        let mut number = vec![NOISE; self.len()];
-        let mut clusters = 0;
-        for point in 0..self.len() {
-            if core[point] && roots[point] as usize == point {
-                number[point] = clusters;
-                clusters += 1;
-            }
-        }
+        let numbers = parts::numbered(&core, &parent);
         let border = index.map_each_where(
             around,
             QuerySelf::Excluded,
@@ -144,19 +144,18 @@ impl PointCloud {
                 neighbors
                     .iter()
                     .filter(|n| core[n.index as usize])
-                    .map(|n| number[roots[n.index as usize] as usize])
+                    .map(|n| numbers[n.index as usize])
                     .min()
                     .unwrap_or(NOISE)
             },
         )?;
         Ok((0..self.len())
             .map(|point| {
-                let label = if core[point] {
-                    number[roots[point] as usize]
+                if core[point] {
+                    numbers[point]
                 } else {
                     border[point]
-                };
-                (label != NOISE).then_some(label as usize)
+                }
             })
             .collect())
     }
@@ -185,39 +184,5 @@ impl PointCloud {
             }
         }
         members.iter().map(|indices| self.select(indices)).collect()
-    }
-}
-
-/// The root of `point`'s part, halving the path on the way.
-fn root(parent: &[AtomicU32], mut point: u32) -> u32 {
-    loop {
-        let up = parent[point as usize].load(Ordering::Acquire);
-        if up == point {
-            return point;
-        }
-        let above = parent[up as usize].load(Ordering::Acquire);
-        if above != up {
-            // Either value is an ancestor at or below the root: a lost race
-            // only leaves a longer path.
-            let _ = parent[point as usize].compare_exchange(up, above, Ordering::AcqRel, Ordering::Acquire);
-        }
-        point = up;
-    }
-}
-
-/// Joins the parts of `a` and `b`, the larger root under the smaller.
-fn link(parent: &[AtomicU32], a: u32, b: u32) {
-    loop {
-        let (root_a, root_b) = (root(parent, a), root(parent, b));
-        if root_a == root_b {
-            return;
-        }
-        let (low, high) = (root_a.min(root_b), root_a.max(root_b));
-        if parent[high as usize]
-            .compare_exchange(high, low, Ordering::AcqRel, Ordering::Acquire)
-            .is_ok()
-        {
-            return;
-        }
     }
 }

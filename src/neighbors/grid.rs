@@ -194,14 +194,26 @@ impl NeighborGrid {
     /// first of those cells.
     #[inline(always)]
     pub(crate) fn row_run(&self, cursor: &mut Option<usize>, start: u64, end: u64) -> std::ops::Range<usize> {
+        let cells = self.row_cells(cursor, start, end);
+        self.cell_starts[cells.start] as usize..self.cell_starts[cells.end] as usize
+    }
+
+    /// The occupied cells with keys `start..end`, as positions in
+    /// `cell_keys`, found as [`NeighborGrid::row_run`] finds them; the
+    /// cursor's targets must not move back.
+    #[inline(always)]
+    pub(crate) fn row_cells(
+        &self,
+        cursor: &mut Option<usize>,
+        start: u64,
+        end: u64,
+    ) -> std::ops::Range<usize> {
         if let Some(first) = &self.first_at_or_after {
-            let (at, past) = (first[start as usize] as usize, first[end as usize] as usize);
-            return self.cell_starts[at] as usize..self.cell_starts[past] as usize;
+            return first[start as usize] as usize..first[end as usize] as usize;
         }
         let at = advance(&self.cell_keys, *cursor, start);
         *cursor = Some(at);
-        let past = advance(&self.cell_keys, Some(at), end);
-        self.cell_starts[at] as usize..self.cell_starts[past] as usize
+        at..advance(&self.cell_keys, Some(at), end)
     }
 
     /// The planes bounding the block within `radius` cells of the cell at

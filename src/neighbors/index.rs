@@ -86,20 +86,7 @@ impl<'a> NeighborIndex<'a> {
     /// ```
     pub fn new(cloud: &'a PointCloud) -> Result<Self> {
         let positions = cloud.positions();
-        if positions.is_empty() {
-            return Err(Error::EmptyCloud {
-                operation: "neighbor index",
-            });
-        }
-        if u32::try_from(positions.len()).is_err() {
-            return Err(Error::parameter(
-                "point_cloud",
-                format!(
-                    "has {} points; a neighbor index holds at most 2^32 - 1",
-                    positions.len()
-                ),
-            ));
-        }
+        Self::check_cloud(positions)?;
         // The grid keeps the centred coordinates in its own columns; the
         // centred copy is dropped once the grid is built.
         let centred = Centred::of(positions)?;
@@ -115,6 +102,26 @@ impl<'a> NeighborIndex<'a> {
             grid,
             tree: OnceLock::new(),
         })
+    }
+
+    /// The errors of [`NeighborIndex::new`] but a non-finite position's: an
+    /// empty cloud, or one of 2^32 points or more.
+    pub(crate) fn check_cloud(positions: &[Point3<f32>]) -> Result<()> {
+        if positions.is_empty() {
+            return Err(Error::EmptyCloud {
+                operation: "neighbor index",
+            });
+        }
+        if u32::try_from(positions.len()).is_err() {
+            return Err(Error::parameter(
+                "point_cloud",
+                format!(
+                    "has {} points; a neighbor index holds at most 2^32 - 1",
+                    positions.len()
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// How many points the index holds.
