@@ -50,8 +50,13 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
     if grid.cell_size > edge {
         return None;
     }
+    let [xs, ys, zs] = grid.columns();
+    let points = parallel::map_collect_enumerated(&xs[..grid.ids().len()], |position, &x| {
+        [x, ys[position], zs[position]]
+    });
     let cells = Cells {
         grid: &grid,
+        points,
         limit: squared_limit(radius),
         min_points,
     };
@@ -157,6 +162,10 @@ fn squared_limit(radius: f64) -> f32 {
 /// The grid and what the passes over it share.
 struct Cells<'a> {
     grid: &'a NeighborGrid,
+    /// The grid's points, in its order, each point's coordinates together:
+    /// a block's rows are a few points each, and one cache line a row
+    /// costs less than one per coordinate.
+    points: Vec<[f32; 3]>,
     /// See [`squared_limit`].
     limit: f32,
     min_points: usize,
@@ -172,7 +181,7 @@ impl Cells<'_> {
     /// The point at `position`.
     #[inline(always)]
     fn point(&self, position: usize) -> [f32; 3] {
-        self.grid.coordinates.each_ref().map(|axis| axis[position])
+        self.points[position]
     }
 
     /// Whether the points at `a` and `b` are within the radius.
@@ -185,11 +194,9 @@ impl Cells<'_> {
     /// How many of the points at `run` are within the radius of `query`.
     #[inline(always)]
     fn count_within(&self, run: Range<usize>, query: [f32; 3]) -> usize {
-        let [xs, ys, zs] = self.grid.coordinates.each_ref().map(|axis| &axis[run.clone()]);
-        xs.iter()
-            .zip(ys)
-            .zip(zs)
-            .map(|((&x, &y), &z)| usize::from(self.within(query, [x, y, z])))
+        self.points[run]
+            .iter()
+            .map(|&point| usize::from(self.within(query, point)))
             .sum()
     }
 
