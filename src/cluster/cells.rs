@@ -77,15 +77,32 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
     // The parts are over grid positions, not input indices: the links of
     // neighbouring cells then touch neighbouring entries.
     let parent = parts::singletons(core.len());
-    parallel::map_parts(tasks.clone(), |_, task| {
-        dispatch(LinkTask {
-            cells: &cells,
-            task,
-            core: &core,
-            firsts: &firsts,
-            parent: &parent,
+    let [near, far] = later_rows();
+    let link = |rows: &[Row], known: Option<&[u32]>| {
+        parallel::map_parts(tasks.clone(), |_, task| {
+            dispatch(LinkTask {
+                cells: &cells,
+                task,
+                rows,
+                core: &core,
+                firsts: &firsts,
+                known,
+                parent: &parent,
+            })
         })
+    };
+    link(&near, None);
+    // Most cells are joined to the farther cells of their blocks through
+    // the nearer ones: a root of each cell's part read once, where it stays
+    // an ancestor, settles those pairs without walking to their roots.
+    let known = parallel::map_collect(&firsts, |&first| {
+        if first == NO_CORE {
+            NO_CORE
+        } else {
+            parts::root(&parent, first)
+        }
     });
+    link(&far, Some(&known));
     let by_position = numbered(&core, &parent, grid.ids());
     let border: Vec<u32> = parallel::map_parts(tasks, |_, task| {
         dispatch(BorderTask {
@@ -111,15 +128,13 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
 /// others), the parts of `parent` (over grid positions) numbered in the
 /// order of their lowest input index (`ids` by position).
 fn numbered(core: &[bool], parent: &[AtomicU32], ids: &[u32]) -> Vec<u32> {
-    let roots: Vec<u32> = (0..core.len() as u32)
-        .map(|position| {
-            if core[position as usize] {
-                parts::root(parent, position)
-            } else {
-                NOISE
-            }
-        })
-        .collect();
+    let roots: Vec<u32> = parallel::map_collect_enumerated(core, |position, &is_core| {
+        if is_core {
+            parts::root(parent, position as u32)
+        } else {
+            NOISE
+        }
+    });
     let mut lowest = vec![u32::MAX; core.len()];
     for (&root, &id) in roots.iter().zip(ids) {
         if root != NOISE {
@@ -245,14 +260,25 @@ fn all_rows() -> Vec<Row> {
     rows
 }
 
-/// The cells of a block after its own in key order: each pair of cells is
-/// then looked at once.
-fn later_rows() -> Vec<Row> {
+/// The cells of a block after its own in key order, split into those one
+/// cell away along every axis (the first of the pair) and the rest: each
+/// pair of cells is then looked at once.
+fn later_rows() -> [Vec<Row>; 2] {
     let reach = REACH as i64;
-    let mut rows = vec![(0, 0, [1, reach])];
-    rows.extend((1..=reach).map(|dy| (dy, 0, [-reach, reach])));
-    rows.extend((1..=reach).flat_map(|dz| (-reach..=reach).map(move |dy| (dy, dz, [-reach, reach]))));
-    rows
+    let mut near = vec![(0, 0, [1, 1]), (1, 0, [-1, 1])];
+    near.extend((-1..=1).map(|dy| (dy, 1, [-1, 1])));
+    let mut far = vec![(0, 0, [2, reach]), (1, 0, [-reach, -2]), (1, 0, [2, reach])];
+    far.extend((2..=reach).map(|dy| (dy, 0, [-reach, reach])));
+    for dz in 1..=reach {
+        for dy in -reach..=reach {
+            if dz == 1 && dy.abs() <= 1 {
+                far.extend([(dy, dz, [-reach, -2]), (dy, dz, [2, reach])]);
+            } else {
+                far.push((dy, dz, [-reach, reach]));
+            }
+        }
+    }
+    [near, far]
 }
 
 /// Which points of a run of cells are core.
@@ -308,8 +334,12 @@ struct LinkTask<'a> {
     task: Range<usize>,
     /// Each point's flag, in grid order.
     core: &'a [bool],
+    /// Which cells of the blocks to look at.
+    rows: &'a [Row],
     /// Each cell's first core point, or [`NO_CORE`].
     firsts: &'a [u32],
+    /// An ancestor of each cell's part, or [`NO_CORE`], if known.
+    known: Option<&'a [u32]>,
     /// The parts, by grid position.
     parent: &'a [AtomicU32],
 }
@@ -320,8 +350,8 @@ impl Kernel for LinkTask<'_> {
     #[inline(always)]
     fn run(self) {
         let cells = self.cells;
-        let rows = later_rows();
-        let mut cursors = [None; ROWS];
+        let rows = self.rows;
+        let mut cursors = [None; 2 * ROWS];
         let mut runs = Vec::with_capacity(ROWS);
         let mut own = Vec::new();
         for cell in self.task {
@@ -336,9 +366,11 @@ impl Kernel for LinkTask<'_> {
                     .filter(|&position| self.core[position])
                     .map(|position| cells.point(position)),
             );
-            for position in cells.points(cell).skip(1) {
-                if self.core[position] {
-                    parts::link(self.parent, first, position as u32);
+            if self.known.is_none() {
+                for position in cells.points(cell).skip(1) {
+                    if self.core[position] {
+                        parts::link(self.parent, first, position as u32);
+                    }
                 }
             }
             let at = cells.coordinates(cell);
@@ -348,10 +380,14 @@ impl Kernel for LinkTask<'_> {
                     .zip(&mut cursors)
                     .map(|(&row, cursor)| cells.row(at, row, cursor)),
             );
+            // A root once found stays an ancestor of the cell's part: when
+            // the other cell's root is that, the two are already joined.
+            let mut own_root = parts::root(self.parent, first);
             for other in runs.iter().flat_map(Range::clone) {
                 let other_first = self.firsts[other];
                 if other_first == NO_CORE
-                    || parts::root(self.parent, first) == parts::root(self.parent, other_first)
+                    || self.known.is_some_and(|known| known[other] == known[cell])
+                    || parts::root(self.parent, other_first) == own_root
                 {
                     continue;
                 }
@@ -364,6 +400,7 @@ impl Kernel for LinkTask<'_> {
                     });
                 if joined {
                     parts::link(self.parent, first, other_first);
+                    own_root = parts::root(self.parent, first);
                 }
             }
         }
