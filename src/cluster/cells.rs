@@ -65,19 +65,16 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
         dispatch(CountTask { cells: &cells, task })
     })
     .concat();
-    let firsts: Vec<u32> = (0..grid.cell_keys.len())
-        .map(|cell| {
-            let points = cells.points(cell);
-            points
-                .clone()
-                .find(|&position| core[position])
-                .map_or(NO_CORE, |position| position as u32)
-        })
-        .collect();
+    let firsts: Vec<u32> = parallel::map_collect_enumerated(&grid.cell_keys, |cell, _| {
+        cells
+            .points(cell)
+            .find(|&position| core[position])
+            .map_or(NO_CORE, |position| position as u32)
+    });
     // The parts are over grid positions, not input indices: the links of
     // neighbouring cells then touch neighbouring entries.
     let parent = parts::singletons(core.len());
-    let [near, far] = later_rows();
+    let [near, all] = later_rows();
     let link = |rows: &[Row], known: Option<&[u32]>| {
         parallel::map_parts(tasks.clone(), |_, task| {
             dispatch(LinkTask {
@@ -94,7 +91,8 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
     link(&near, None);
     // Most cells are joined to the farther cells of their blocks through
     // the nearer ones: a root of each cell's part read once, where it stays
-    // an ancestor, settles those pairs without walking to their roots.
+    // an ancestor, settles those pairs (and the nearer ones already joined)
+    // without walking to their roots.
     let known = parallel::map_collect(&firsts, |&first| {
         if first == NO_CORE {
             NO_CORE
@@ -102,7 +100,7 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
             parts::root(&parent, first)
         }
     });
-    link(&far, Some(&known));
+    link(&all, Some(&known));
     let by_position = numbered(&core, &parent, grid.ids());
     let border: Vec<u32> = parallel::map_parts(tasks, |_, task| {
         dispatch(BorderTask {
@@ -260,25 +258,17 @@ fn all_rows() -> Vec<Row> {
     rows
 }
 
-/// The cells of a block after its own in key order, split into those one
-/// cell away along every axis (the first of the pair) and the rest: each
-/// pair of cells is then looked at once.
+/// The cells of a block after its own in key order, those one cell away
+/// along every axis and all of them: each pair of cells is then looked at
+/// once in each list.
 fn later_rows() -> [Vec<Row>; 2] {
-    let reach = REACH as i64;
-    let mut near = vec![(0, 0, [1, 1]), (1, 0, [-1, 1])];
-    near.extend((-1..=1).map(|dy| (dy, 1, [-1, 1])));
-    let mut far = vec![(0, 0, [2, reach]), (1, 0, [-reach, -2]), (1, 0, [2, reach])];
-    far.extend((2..=reach).map(|dy| (dy, 0, [-reach, reach])));
-    for dz in 1..=reach {
-        for dy in -reach..=reach {
-            if dz == 1 && dy.abs() <= 1 {
-                far.extend([(dy, dz, [-reach, -2]), (dy, dz, [2, reach])]);
-            } else {
-                far.push((dy, dz, [-reach, reach]));
-            }
-        }
-    }
-    [near, far]
+    let rows_within = |reach: i64| {
+        let mut rows = vec![(0, 0, [1, reach])];
+        rows.extend((1..=reach).map(|dy| (dy, 0, [-reach, reach])));
+        rows.extend((1..=reach).flat_map(|dz| (-reach..=reach).map(move |dy| (dy, dz, [-reach, reach]))));
+        rows
+    };
+    [rows_within(1), rows_within(REACH as i64)]
 }
 
 /// Which points of a run of cells are core.
@@ -351,7 +341,7 @@ impl Kernel for LinkTask<'_> {
     fn run(self) {
         let cells = self.cells;
         let rows = self.rows;
-        let mut cursors = [None; 2 * ROWS];
+        let mut cursors = [None; ROWS];
         let mut runs = Vec::with_capacity(ROWS);
         let mut own = Vec::new();
         for cell in self.task {
