@@ -101,7 +101,7 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
         }
     });
     link(&all, Some(&known));
-    let by_position = numbered(&core, &parent, grid.ids());
+    let by_position = numbered_by_lowest_index(&core, &parent, grid.ids());
     let border: Vec<u32> = parallel::map_parts(tasks, |_, task| {
         dispatch(BorderTask {
             cells: &cells,
@@ -125,7 +125,7 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
 /// Each core point's cluster number by grid position ([`NOISE`] for the
 /// others), the parts of `parent` (over grid positions) numbered in the
 /// order of their lowest input index (`ids` by position).
-fn numbered(core: &[bool], parent: &[AtomicU32], ids: &[u32]) -> Vec<u32> {
+fn numbered_by_lowest_index(core: &[bool], parent: &[AtomicU32], ids: &[u32]) -> Vec<u32> {
     let roots: Vec<u32> = parallel::map_collect_enumerated(core, |position, &is_core| {
         if is_core {
             parts::root(parent, position as u32)
@@ -148,16 +148,7 @@ fn numbered(core: &[bool], parent: &[AtomicU32], ids: &[u32]) -> Vec<u32> {
     for (number, &(_, root)) in order.iter().enumerate() {
         number_of_root[root as usize] = number as u32;
     }
-    roots
-        .iter()
-        .map(|&root| {
-            if root == NOISE {
-                NOISE
-            } else {
-                number_of_root[root as usize]
-            }
-        })
-        .collect()
+    parts::numbers_of_roots(&roots, &number_of_root)
 }
 
 /// The largest f32 squared distance within `radius`: an f32 is at most

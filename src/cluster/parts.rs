@@ -68,13 +68,19 @@ pub(super) fn numbered(core: &[bool], parent: &[AtomicU32]) -> Vec<u32> {
             clusters += 1;
         }
     }
+    numbers_of_roots(&roots, &number)
+}
+
+/// Each of `roots` ([`NOISE`] for a point that is not core) replaced by its
+/// part's number, `number_of_root` at the root.
+pub(super) fn numbers_of_roots(roots: &[u32], number_of_root: &[u32]) -> Vec<u32> {
     roots
         .iter()
         .map(|&root| {
             if root == NOISE {
                 NOISE
             } else {
-                number[root as usize]
+                number_of_root[root as usize]
             }
         })
         .collect()
