@@ -67,7 +67,7 @@ pub(super) fn labels_on_cells(centred: &Centred, radius: f64, min_points: usize)
     .concat();
     let firsts: Vec<u32> = parallel::map_collect_enumerated(&grid.cell_keys, |cell, _| {
         cells
-            .points(cell)
+            .positions(cell)
             .find(|&position| core[position])
             .map_or(NO_CORE, |position| position as u32)
     });
@@ -178,8 +178,8 @@ struct Cells<'a> {
 impl Cells<'_> {
     /// The positions of the points of occupied cell `cell`.
     #[inline(always)]
-    fn points(&self, cell: usize) -> Range<usize> {
-        self.grid.cell_starts[cell] as usize..self.grid.cell_starts[cell + 1] as usize
+    fn positions(&self, cell: usize) -> Range<usize> {
+        self.positions_of(cell..cell + 1)
     }
 
     /// The point at `position`.
@@ -230,7 +230,7 @@ impl Cells<'_> {
 
     /// The positions of the points of the occupied cells `cells`.
     #[inline(always)]
-    fn cells_points(&self, cells: Range<usize>) -> Range<usize> {
+    fn positions_of(&self, cells: Range<usize>) -> Range<usize> {
         self.grid.cell_starts[cells.start] as usize..self.grid.cell_starts[cells.end] as usize
     }
 }
@@ -280,7 +280,7 @@ impl Kernel for CountTask<'_> {
         let mut runs = Vec::with_capacity(ROWS);
         let mut core = Vec::new();
         for cell in self.task {
-            let points = cells.points(cell);
+            let points = cells.positions(cell);
             if points.len() >= cells.min_points {
                 core.resize(core.len() + points.len(), true);
                 continue;
@@ -297,7 +297,7 @@ impl Kernel for CountTask<'_> {
                         break;
                     }
                     if index == runs.len() {
-                        runs.push(cells.cells_points(cells.row(at, *row, &mut cursors[index])));
+                        runs.push(cells.positions_of(cells.row(at, *row, &mut cursors[index])));
                     }
                     count += cells.count_within(runs[index].clone(), query);
                 }
@@ -343,12 +343,12 @@ impl Kernel for LinkTask<'_> {
             own.clear();
             own.extend(
                 cells
-                    .points(cell)
+                    .positions(cell)
                     .filter(|&position| self.core[position])
                     .map(|position| cells.point(position)),
             );
             if self.known.is_none() {
-                for position in cells.points(cell).skip(1) {
+                for position in cells.positions(cell).skip(1) {
                     if self.core[position] {
                         parts::link(self.parent, first, position as u32);
                     }
@@ -373,7 +373,7 @@ impl Kernel for LinkTask<'_> {
                     continue;
                 }
                 let joined = cells
-                    .points(other)
+                    .positions(other)
                     .filter(|&position| self.core[position])
                     .any(|position| {
                         let point = cells.point(position);
@@ -411,7 +411,7 @@ impl Kernel for BorderTask<'_> {
         let mut runs = Vec::with_capacity(ROWS);
         let mut border = Vec::new();
         for cell in self.task {
-            let points = cells.points(cell);
+            let points = cells.positions(cell);
             if points.clone().all(|position| self.core[position]) {
                 border.resize(border.len() + points.len(), NOISE);
                 continue;
@@ -421,7 +421,7 @@ impl Kernel for BorderTask<'_> {
             runs.extend(
                 rows.iter()
                     .zip(&mut cursors)
-                    .map(|(&row, cursor)| cells.cells_points(cells.row(at, row, cursor))),
+                    .map(|(&row, cursor)| cells.positions_of(cells.row(at, row, cursor))),
             );
             for position in points {
                 if self.core[position] {
