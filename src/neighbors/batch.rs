@@ -156,7 +156,11 @@ impl<'a> NeighborIndex<'a> {
     /// [`NeighborIndex::within_radius_of_each`].
     fn lists_of_each(&self, neighborhood: Neighborhood, query_self: QuerySelf) -> Result<NeighborLists> {
         let found = self.in_grid_order(neighborhood, query_self, |task, search| {
-            let mut lists = TaskLists::default();
+            let expected = match neighborhood {
+                Neighborhood::Nearest(k) => task.len() * k,
+                Neighborhood::Within { .. } => 0,
+            };
+            let mut lists = TaskLists::with_capacity(task.len(), expected);
             self.visit_task(
                 task,
                 search,

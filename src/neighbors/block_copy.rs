@@ -1,16 +1,20 @@
 //! The points of the 3 x 3 x 3 block of cells around a query's cell, copied
 //! into one contiguous run of columns padded to whole vectors, for the
-//! nearest-within queries of registration.
+//! nearest-within queries of registration and the k-nearest queries of the
+//! index.
 //!
-//! Registration visits its queries in cell order, so a block serves every
-//! query of its cell: copied once, it is then measured in whole vectors with
-//! no per-row bookkeeping, no partial vectors at the end of each row and no
+//! Both visit their queries in cell order, so a block serves every query of
+//! its cell: copied once, it is then measured in whole vectors with no
+//! per-row bookkeeping, no partial vectors at the end of each row and no
 //! second pass for the tie-break, which is what the row-by-row measure of
 //! the block spends most of its time on.
+
+use std::ops::Range;
 
 use crate::kernel::simd;
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::ranking::Scratch;
+use crate::neighbors::wide::Wide;
 
 /// Lanes of the running (distance, index) minimum: whole AVX2 vectors of
 /// f32 distances and u32 indices.
@@ -29,6 +33,8 @@ pub(crate) struct BlockCopy {
     faces: [(f64, f64); 3],
     /// Whether the block holds the whole grid.
     covers_grid: bool,
+    /// How many points the block holds (before the padding).
+    len: usize,
 }
 
 impl BlockCopy {
@@ -67,11 +73,20 @@ impl BlockCopy {
     /// Makes this the copy of the block around `cell` of `grid` (kept when
     /// it is already).
     fn copy(&mut self, grid: &NeighborGrid, cell: [u64; 3], blocks: &mut Scratch) {
-        let of = (std::ptr::from_ref(grid) as usize, cell);
-        if self.of == Some(of) {
-            return;
+        if !self.holds(grid, cell) {
+            self.fill(grid, cell, blocks.gather_runs(grid, cell, 1));
         }
-        self.of = Some(of);
+    }
+
+    /// Whether this is the copy of the block around `cell` of `grid`.
+    pub(crate) fn holds(&self, grid: &NeighborGrid, cell: [u64; 3]) -> bool {
+        self.of == Some((std::ptr::from_ref(grid) as usize, cell))
+    }
+
+    /// Makes this the copy of the block around `cell` of `grid`, whose
+    /// runs of grid positions are `runs`.
+    pub(crate) fn fill(&mut self, grid: &NeighborGrid, cell: [u64; 3], runs: &[Range<usize>]) {
+        self.of = Some((std::ptr::from_ref(grid) as usize, cell));
         self.faces = grid.block_faces(cell, 1);
         self.covers_grid = grid.block_covers_grid(cell, 1);
         for column in &mut self.columns {
@@ -80,17 +95,39 @@ impl BlockCopy {
         self.ids.clear();
         let sources = grid.columns();
         let ids = grid.ids();
-        for run in blocks.gather_runs(grid, cell, 1) {
+        for run in runs {
             for (column, source) in self.columns.iter_mut().zip(sources) {
                 column.extend_from_slice(&source[run.clone()]);
             }
             self.ids.extend_from_slice(&ids[run.clone()]);
         }
-        let padded = self.ids.len().next_multiple_of(LANES);
+        self.len = self.ids.len();
+        let padded = self.len.next_multiple_of(LANES);
         for column in &mut self.columns {
             column.resize(padded, f32::INFINITY);
         }
         self.ids.resize(padded, u32::MAX);
+    }
+
+    /// The squared distances from `query` of the copied points within
+    /// `threshold` of it, at the front of `near`, and their indices at the
+    /// front of `near_ids`, measured as the ranking measures; returns how
+    /// many.
+    pub(crate) fn pack_within(
+        &self,
+        wide: Wide,
+        (query, threshold): ([f32; 3], f32),
+        near: &mut Vec<f32>,
+        near_ids: &mut Vec<u32>,
+    ) -> usize {
+        let [xs, ys, zs] = &self.columns;
+        wide.pack_within(
+            ([xs, ys, zs], &self.ids),
+            self.len,
+            (query, threshold),
+            near,
+            near_ids,
+        )
     }
 }
 

@@ -302,9 +302,14 @@ impl<'a> NeighborIndex<'a> {
                 .map(|reach| reach * REACH_MARGIN)
                 .filter(|&guess| guess < limit);
             for threshold in guess.into_iter().chain([limit]) {
-                scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, threshold);
+                let enough = if radius == 1 {
+                    scratch.copied_nearest_keys(&self.grid, (cell, query), skip, threshold, k)
+                } else {
+                    scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, threshold);
+                    scratch.keys.len() >= k
+                };
                 let keys = &mut scratch.keys;
-                if keys.len() >= k {
+                if enough {
                     select_nearest(keys, k);
                     found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
                     scratch.reach = Some(found[found.len() - 1].squared_distance);

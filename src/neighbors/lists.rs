@@ -163,13 +163,22 @@ impl NeighborLists {
 }
 
 /// The lists one task found, in its grid order.
-#[derive(Default)]
 pub(crate) struct TaskLists {
     ends: Vec<usize>,
     neighbors: Vec<Neighbor>,
 }
 
 impl TaskLists {
+    /// No lists yet, with room for `lists` of them holding `neighbors` in
+    /// all: a k-nearest task knows how many it will find, and growing the
+    /// buffer by doubling copied it again and again.
+    pub(crate) fn with_capacity(lists: usize, neighbors: usize) -> Self {
+        TaskLists {
+            ends: Vec::with_capacity(lists),
+            neighbors: Vec::with_capacity(neighbors),
+        }
+    }
+
     /// Adds the next query's list.
     pub(crate) fn push(&mut self, list: &[Neighbor]) {
         self.neighbors.extend_from_slice(list);

@@ -2,6 +2,7 @@
 //! packed into a `u64` key, so that one integer selection orders them
 //! nearest first with ties broken by index, whatever path found them.
 
+use crate::neighbors::block_copy::BlockCopy;
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::lists::Neighbor;
 use crate::neighbors::wide::Wide;
@@ -90,6 +91,12 @@ pub(crate) fn neighbor_of(key: u64) -> Neighbor {
     }
 }
 
+/// The cuts below a k-nearest query's threshold, as fractions of it, whose
+/// lowest holding k points bounds the points ranked: the threshold is the
+/// previous query's squared reach widened 1.7 times, so the query's own
+/// usually falls between 0.5 and 0.7 of it.
+const CUTS: [f32; 8] = [0.3, 0.4, 0.5, 0.55, 0.6, 0.65, 0.7, 0.8];
+
 /// Widths of block whose runs [`Scratch`] keeps apart (0 to 3 cells around
 /// the own; wider blocks share the last).
 const KEPT_WIDTHS: usize = 4;
@@ -107,6 +114,12 @@ pub(crate) struct Scratch {
     pub(crate) reach: Option<f32>,
     /// The loops the candidates are measured with.
     wide: Wide,
+    /// The block of 1 cell around the last k-nearest query's cell, copied
+    /// whole, with the distances and indices of its points within a
+    /// threshold of the query.
+    copy: BlockCopy,
+    near: Vec<f32>,
+    near_ids: Vec<u32>,
 }
 
 /// The runs of grid positions of one block, and the row cursors that found
@@ -125,6 +138,9 @@ impl Default for Scratch {
             blocks: Default::default(),
             reach: None,
             wide: Wide::new(true),
+            copy: BlockCopy::default(),
+            near: Vec::new(),
+            near_ids: Vec::new(),
         }
     }
 }
@@ -147,6 +163,58 @@ impl Scratch {
         let runs = self.blocks[width_slot(block)].gather(layer.grid, cell, block);
         self.keys.clear();
         push_keys(wide, layer, query, runs, skip, threshold, &mut self.keys);
+    }
+
+    /// The sort keys of the `k` nearest points to `query` (skipping `skip`)
+    /// within the squared distance `threshold` in the block of 1 cell
+    /// around `cell` of the index's own `grid`, and perhaps a few more,
+    /// into `self.keys`; `false` when fewer than `k` are within it.
+    ///
+    /// The block is measured on a copy that the following queries of the
+    /// same cell measure too: in whole vectors, the kept lanes packed
+    /// without a branch per lane, rather than row by row with a call per
+    /// kept point. Only the distances up to the lowest of a few cuts below
+    /// `threshold` that holds `k` of them become keys, so that few more
+    /// than `k` are ranked.
+    #[inline(always)]
+    pub(crate) fn copied_nearest_keys(
+        &mut self,
+        grid: &NeighborGrid,
+        (cell, query): ([u64; 3], [f32; 3]),
+        skip: Option<u32>,
+        threshold: f32,
+        k: usize,
+    ) -> bool {
+        if !self.copy.holds(grid, cell) {
+            let runs = self.blocks[width_slot(1)].gather(grid, cell, 1);
+            self.copy.fill(grid, cell, runs);
+        }
+        let kept = self
+            .copy
+            .pack_within(self.wide, (query, threshold), &mut self.near, &mut self.near_ids);
+        let cut = if kept > WHOLE_SORT {
+            // The skipped point, when it is among them, is one of the
+            // `wanted` and not a key.
+            let wanted = k + usize::from(skip.is_some());
+            let cuts = CUTS.map(|fraction| threshold * fraction);
+            let counts = self.wide.count_within_each(&self.near, kept, cuts);
+            counts
+                .iter()
+                .position(|&count| count >= wanted)
+                .map_or(threshold, |rung| cuts[rung])
+        } else {
+            threshold
+        };
+        // Every key written, the count advanced only for those kept: which
+        // are kept is unpredictable, and a branch on it would miss often.
+        self.keys.resize(kept, 0);
+        let mut count = 0;
+        for (&squared, &id) in self.near[..kept].iter().zip(&self.near_ids[..kept]) {
+            self.keys[count] = key_of(squared, id);
+            count += usize::from(squared <= cut && Some(id) != skip);
+        }
+        self.keys.truncate(count);
+        count >= k
     }
 
     /// The runs of grid positions of the block within `radius` cells of

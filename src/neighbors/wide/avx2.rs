@@ -128,6 +128,41 @@ pub(super) fn for_each_within(
     );
 }
 
+/// [`super::Wide::pack_within`], compiled for AVX2 as one function (the
+/// caller is not): each vector's kept distances and ids packed to the front
+/// by the same permutation, with no branch on which lanes were kept.
+#[inline(always)]
+pub(super) fn pack_within(
+    avx2: V3,
+    ([xs, ys, zs], ids): ([&[f32]; 3], &[u32]),
+    count: usize,
+    (query, threshold): ([f32; 3], f32),
+    near: &mut [f32],
+    near_ids: &mut [u32],
+) -> usize {
+    avx2.vectorize(
+        #[inline(always)]
+        || {
+            let query = query.map(|value| avx2.avx._mm256_set1_ps(value));
+            let limit = avx2.avx._mm256_set1_ps(threshold);
+            let mut kept = 0;
+            for at in (0..count).step_by(HALF_LANES) {
+                let squared = squared_distances(avx2, [xs, ys, zs], at, query);
+                let inside = lanes_within(avx2, squared, limit, count - at);
+                let order: __m256i = pulp::cast(PACKING[inside as usize]);
+                let packed = avx2.avx2._mm256_permutevar8x32_ps(squared, order);
+                near[kept..kept + HALF_LANES].copy_from_slice(&pulp::cast::<_, [f32; HALF_LANES]>(packed));
+                let lanes: [u32; HALF_LANES] = ids[at..at + HALF_LANES].try_into().expect("padded ids");
+                let packed = avx2.avx2._mm256_permutevar8x32_epi32(pulp::cast(lanes), order);
+                near_ids[kept..kept + HALF_LANES]
+                    .copy_from_slice(&pulp::cast::<_, [u32; HALF_LANES]>(packed));
+                kept += inside.count_ones() as usize;
+            }
+            kept
+        },
+    )
+}
+
 /// [`super::Wide::split_within`].
 #[inline(always)]
 pub(super) fn split_within(
@@ -161,6 +196,31 @@ pub(super) fn count_within(avx2: V3, values: &[f32], len: usize, threshold: f32)
         count += lanes_within(avx2, block, limit, len - at).count_ones() as usize;
     }
     count
+}
+
+/// [`super::Wide::count_within_each`], compiled for AVX2 as one function
+/// (the caller is not).
+#[inline(always)]
+pub(super) fn count_within_each<const N: usize>(
+    avx2: V3,
+    values: &[f32],
+    len: usize,
+    thresholds: [f32; N],
+) -> [usize; N] {
+    avx2.vectorize(
+        #[inline(always)]
+        || {
+            let limits = thresholds.map(|threshold| avx2.avx._mm256_set1_ps(threshold));
+            let mut counts = [0; N];
+            for at in (0..len).step_by(HALF_LANES) {
+                let block = pulp::cast(lanes_at::<HALF_LANES>(values, at));
+                for (count, &limit) in counts.iter_mut().zip(&limits) {
+                    *count += lanes_within(avx2, block, limit, len - at).count_ones() as usize;
+                }
+            }
+            counts
+        },
+    )
 }
 
 /// [`super::Wide::sum_scaled_roots`]: the roots and products four at a

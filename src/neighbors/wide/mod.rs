@@ -85,6 +85,45 @@ impl Wide {
         kept
     }
 
+    /// The squared distances from `query` to the first `count` points of
+    /// `columns` (which, with `ids`, go on to a whole number of [`LANES`])
+    /// that are `<= threshold`, at the front of `near`, and their `ids` at
+    /// the front of `near_ids`, in the points' order; returns how many. The
+    /// same squared distances as [`Wide::within`]. AVX2 wherever this CPU
+    /// has it (an AVX-512 machine too).
+    #[inline(always)]
+    pub(crate) fn pack_within(
+        self,
+        (columns, ids): ([&[f32]; 3], &[u32]),
+        count: usize,
+        (query, threshold): ([f32; 3], f32),
+        near: &mut Vec<f32>,
+        near_ids: &mut Vec<u32>,
+    ) -> usize {
+        if near.len() < count + LANES {
+            near.resize(count + LANES, 0.0);
+        }
+        if near_ids.len() < count + LANES {
+            near_ids.resize(count + LANES, 0);
+        }
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = self.avx2 {
+            return avx2::pack_within(avx2, (columns, ids), count, (query, threshold), near, near_ids);
+        }
+        let [xs, ys, zs] = columns;
+        let mut kept = 0;
+        for at in 0..count {
+            let dx = xs[at] - query[0];
+            let dy = ys[at] - query[1];
+            let dz = zs[at] - query[2];
+            let squared = dx * dx + dy * dy + dz * dz;
+            near[kept] = squared;
+            near_ids[kept] = ids[at];
+            kept += usize::from(squared <= threshold);
+        }
+        kept
+    }
+
     /// Calls `kept(position, squared)`, in order, for each position of the
     /// `runs` whose point of the columns `xs`, `ys`, `zs` (which go on at
     /// least [`LANES`] values past every run) is within `threshold` of
@@ -150,6 +189,23 @@ impl Wide {
             between += usize::from(value > lower && value <= upper);
         }
         (low, between)
+    }
+
+    /// How many of the first `len` of `values` are `<= ` each of
+    /// `thresholds`, in one pass. Fastest when `values` goes on [`LANES`]
+    /// past `len`. AVX2 wherever this CPU has it.
+    #[inline(always)]
+    pub(crate) fn count_within_each<const N: usize>(
+        self,
+        values: &[f32],
+        len: usize,
+        thresholds: [f32; N],
+    ) -> [usize; N] {
+        #[cfg(target_arch = "x86_64")]
+        if let Some(avx2) = self.avx2 {
+            return avx2::count_within_each(avx2, values, len, thresholds);
+        }
+        thresholds.map(|threshold| values[..len].iter().filter(|&&value| value <= threshold).count())
     }
 
     /// How many of the first `len` of `values` are `<= threshold`. Fastest
@@ -244,12 +300,33 @@ mod tests {
                     kept
                 };
                 prop_assert_eq!(visited(vector), visited(scalar));
+                // Packed with ids, up to a count inside the padding, the
+                // padding infinitely far and within an infinite threshold.
+                let ids: Vec<u32> = (0..xs.len() as u32).rev().collect();
+                let padded = |column: &[f32], count: usize| {
+                    let mut column = column[..count].to_vec();
+                    column.resize(count.next_multiple_of(LANES), f32::INFINITY);
+                    column
+                };
+                for count in [xs.len() - LANES, xs.len() - LANES - 5] {
+                    let columns = [padded(&xs, count), padded(&ys, count), padded(&zs, count)];
+                    let columns = [&columns[0][..], &columns[1][..], &columns[2][..]];
+                    for threshold in [threshold, f32::INFINITY] {
+                        let packed = |wide: Wide| {
+                            let (mut near, mut near_ids) = (Vec::new(), Vec::new());
+                            let kept = wide.pack_within((columns, &ids), count, (query, threshold), &mut near, &mut near_ids);
+                            (bits(&near[..kept]), near_ids[..kept].to_vec())
+                        };
+                        prop_assert_eq!(packed(vector), packed(scalar));
+                    }
+                }
                 let len = xs.len() - 3;
                 let thresholds = [-50.0, -1.0, 0.0, 3.0, threshold / 200.0, 99.0, f32::INFINITY];
                 for values in [&xs[..], &xs[..len]] {
                     for threshold in thresholds {
                         prop_assert_eq!(vector.count_within(values, len, threshold), scalar.count_within(values, len, threshold));
                     }
+                    prop_assert_eq!(vector.count_within_each(values, len, thresholds), scalar.count_within_each(values, len, thresholds));
                 }
                 // Two rungs, and one (nothing between): the values up to it kept.
                 for rungs in [(threshold / 400.0, threshold / 200.0), (threshold / 200.0, threshold / 200.0)] {
