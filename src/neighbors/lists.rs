@@ -166,6 +166,8 @@ impl NeighborLists {
 pub(crate) struct TaskLists {
     ends: Vec<usize>,
     neighbors: Vec<Neighbor>,
+    /// How many lists the task will push.
+    expected_lists: usize,
 }
 
 impl TaskLists {
@@ -176,11 +178,22 @@ impl TaskLists {
         TaskLists {
             ends: Vec::with_capacity(lists),
             neighbors: Vec::with_capacity(neighbors),
+            expected_lists: lists,
         }
     }
 
-    /// Adds the next query's list.
+    /// Adds the next query's list. When the buffer is full, it grows to
+    /// what the lists so far foretell for all of them (a radius search
+    /// does not know how many it will find), so that it is copied once or
+    /// twice rather than at every doubling.
     pub(crate) fn push(&mut self, list: &[Neighbor]) {
+        let needed = self.neighbors.len() + list.len();
+        if needed > self.neighbors.capacity() {
+            let pushed = self.ends.len() + 1;
+            let foretold = needed * self.expected_lists.max(pushed) / pushed;
+            self.neighbors
+                .reserve(foretold + foretold / 8 - self.neighbors.len());
+        }
         self.neighbors.extend_from_slice(list);
         self.ends.push(self.neighbors.len());
     }

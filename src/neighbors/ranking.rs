@@ -148,7 +148,9 @@ impl Default for Scratch {
 impl Scratch {
     /// The sort keys of every point of `layer` within the squared distance
     /// `threshold` of `query` (skipping `skip`) in the block within
-    /// `block` cells of `cell`, into `self.keys`.
+    /// `block` cells of `cell`, into `self.keys`. The block of 1 cell of
+    /// the index's own grid, which most queries need, is measured on a copy
+    /// (see [`Scratch::copied_nearest_keys`]).
     #[inline(always)]
     pub(crate) fn block_keys(
         &mut self,
@@ -159,6 +161,11 @@ impl Scratch {
         skip: Option<u32>,
         threshold: f32,
     ) {
+        if layer.through.is_none() && block == 1 {
+            let kept = self.pack_copied(layer.grid, (cell, query), threshold);
+            self.keys_up_to(kept, threshold, skip);
+            return;
+        }
         let wide = self.wide;
         let runs = self.blocks[width_slot(block)].gather(layer.grid, cell, block);
         self.keys.clear();
@@ -185,13 +192,7 @@ impl Scratch {
         threshold: f32,
         k: usize,
     ) -> bool {
-        if !self.copy.holds(grid, cell) {
-            let runs = self.blocks[width_slot(1)].gather(grid, cell, 1);
-            self.copy.fill(grid, cell, runs);
-        }
-        let kept = self
-            .copy
-            .pack_within(self.wide, (query, threshold), &mut self.near, &mut self.near_ids);
+        let kept = self.pack_copied(grid, (cell, query), threshold);
         let cut = if kept > WHOLE_SORT {
             // The skipped point, when it is among them, is one of the
             // `wanted` and not a key.
@@ -205,6 +206,33 @@ impl Scratch {
         } else {
             threshold
         };
+        self.keys_up_to(kept, cut, skip) >= k
+    }
+
+    /// The squared distances from `query` of the points of the block of 1
+    /// cell around `cell` of the index's own `grid` within `threshold`, and
+    /// their indices, at the front of `self.near` and `self.near_ids`;
+    /// returns how many. The block is copied first unless the copy is this
+    /// block's already.
+    #[inline(always)]
+    fn pack_copied(
+        &mut self,
+        grid: &NeighborGrid,
+        (cell, query): ([u64; 3], [f32; 3]),
+        threshold: f32,
+    ) -> usize {
+        if !self.copy.holds(grid, cell) {
+            let runs = self.blocks[width_slot(1)].gather(grid, cell, 1);
+            self.copy.fill(grid, cell, runs);
+        }
+        self.copy
+            .pack_within(self.wide, (query, threshold), &mut self.near, &mut self.near_ids)
+    }
+
+    /// The sort keys of the first `kept` packed points up to the squared
+    /// distance `cut` (skipping `skip`) into `self.keys`; returns how many.
+    #[inline(always)]
+    fn keys_up_to(&mut self, kept: usize, cut: f32, skip: Option<u32>) -> usize {
         // Every key written, the count advanced only for those kept: which
         // are kept is unpredictable, and a branch on it would miss often.
         self.keys.resize(kept, 0);
@@ -214,7 +242,7 @@ impl Scratch {
             count += usize::from(squared <= cut && Some(id) != skip);
         }
         self.keys.truncate(count);
-        count >= k
+        count
     }
 
     /// The runs of grid positions of the block within `radius` cells of
