@@ -245,7 +245,7 @@ impl<'a> NeighborIndex<'a> {
                 Search::Nearest(k) => {
                     let own_cell = self.grid.cell_of(query);
                     if !self.k_nearest_in_blocks(query, own_cell, skip, k, &mut scratch, &mut found) {
-                        self.k_nearest_by_tree(query, skip, k, &mut scratch, &mut found);
+                        self.k_nearest_of_isolated(query, skip, k, &mut scratch, &mut found);
                     }
                 }
                 Search::Within {

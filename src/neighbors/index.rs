@@ -68,6 +68,9 @@ pub struct NeighborIndex<'a> {
     centroid: Vector3<f64>,
     pub(super) grid: NeighborGrid,
     tree: OnceLock<NeighbourTree>,
+    /// A grid of cells [`crate::neighbors::isolated::ISOLATED_CELLS`] times
+    /// as wide, built when a batch k-nearest query first needs it.
+    pub(super) coarse: OnceLock<NeighborGrid>,
 }
 
 impl<'a> NeighborIndex<'a> {
@@ -101,6 +104,7 @@ impl<'a> NeighborIndex<'a> {
             centroid: centred.centroid,
             grid,
             tree: OnceLock::new(),
+            coarse: OnceLock::new(),
         })
     }
 

@@ -9,7 +9,8 @@
 //!   query cell, ranks candidates ([`ranking`]) by (squared distance, index)
 //!   packed in a `u64` (for k nearest, first only those within the previous
 //!   query's reach), widens the block or asks the tree when the block
-//!   cannot settle; [`lists`] holds what it returns, `hybrid` its hybrid
+//!   cannot settle (`isolated`: a coarser grid's blocks first, for the
+//!   batch queries); [`lists`] holds what it returns, `hybrid` its hybrid
 //!   query on the nearest cells first, `closest` its nearest-within query
 //!   for points outside the cloud (registration's correspondences), which
 //!   measures a query's 3 x 3 x 3 cells copied whole (`block_copy`).
@@ -41,6 +42,7 @@ mod dense;
 pub(crate) mod grid;
 mod hybrid;
 pub(crate) mod index;
+mod isolated;
 mod ladder;
 pub(crate) mod lists;
 pub(crate) mod means;

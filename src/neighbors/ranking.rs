@@ -4,6 +4,7 @@
 
 use crate::neighbors::block_copy::BlockCopy;
 use crate::neighbors::grid::NeighborGrid;
+use crate::neighbors::isolated::CoarseTally;
 use crate::neighbors::lists::Neighbor;
 use crate::neighbors::wide::Wide;
 
@@ -120,6 +121,8 @@ pub(crate) struct Scratch {
     copy: BlockCopy,
     near: Vec<f32>,
     near_ids: Vec<u32>,
+    /// How often the coarse grid settled this task's isolated queries.
+    pub(crate) coarse_tally: CoarseTally,
 }
 
 /// The runs of grid positions of one block, and the row cursors that found
@@ -141,6 +144,7 @@ impl Default for Scratch {
             copy: BlockCopy::default(),
             near: Vec::new(),
             near_ids: Vec::new(),
+            coarse_tally: CoarseTally::default(),
         }
     }
 }
