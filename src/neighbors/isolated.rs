@@ -69,7 +69,7 @@ impl NeighborIndex<'_> {
         let cell = coarse.cell_of(query);
         for radius in 1..=ISOLATED_BLOCK_RADIUS {
             let candidates: usize = scratch
-                .gather_runs(coarse, cell, radius)
+                .layer_runs(layer, cell, radius)
                 .iter()
                 .map(|run| run.len())
                 .sum();

@@ -111,6 +111,10 @@ const KEPT_WIDTHS: usize = 4;
 pub(crate) struct Scratch {
     pub(crate) keys: Vec<u64>,
     blocks: [BlockRuns; KEPT_WIDTHS],
+    /// The same for a coarser layer, so that a query on one does not send
+    /// the next query's rows on the other back to searching for their
+    /// cells.
+    coarse_blocks: [BlockRuns; KEPT_WIDTHS],
     /// The squared distance of the last k-nearest query's k-th neighbour.
     pub(crate) reach: Option<f32>,
     /// The loops the candidates are measured with.
@@ -139,6 +143,7 @@ impl Default for Scratch {
         Scratch {
             keys: Vec::new(),
             blocks: Default::default(),
+            coarse_blocks: Default::default(),
             reach: None,
             wide: Wide::new(true),
             copy: BlockCopy::default(),
@@ -171,7 +176,7 @@ impl Scratch {
             return;
         }
         let wide = self.wide;
-        let runs = self.blocks[width_slot(block)].gather(layer.grid, cell, block);
+        let runs = Self::runs_in(&mut self.blocks, &mut self.coarse_blocks, layer, cell, block);
         self.keys.clear();
         push_keys(wide, layer, query, runs, skip, threshold, &mut self.keys);
     }
@@ -250,14 +255,39 @@ impl Scratch {
     }
 
     /// The runs of grid positions of the block within `radius` cells of
-    /// `cell` (kept when they are that block's already).
+    /// `cell` of the index's own `grid` (kept when they are that block's
+    /// already).
     pub(crate) fn gather_runs(
         &mut self,
         grid: &NeighborGrid,
         cell: [u64; 3],
         radius: u64,
     ) -> &[std::ops::Range<usize>] {
-        self.blocks[width_slot(radius)].gather(grid, cell, radius)
+        self.layer_runs(Layer::fine(grid), cell, radius)
+    }
+
+    /// The runs of grid positions of the block within `radius` cells of
+    /// `cell` of `layer` (kept when they are that block's already).
+    pub(crate) fn layer_runs(
+        &mut self,
+        layer: Layer<'_>,
+        cell: [u64; 3],
+        radius: u64,
+    ) -> &[std::ops::Range<usize>] {
+        Self::runs_in(&mut self.blocks, &mut self.coarse_blocks, layer, cell, radius)
+    }
+
+    /// [`Scratch::layer_runs`] from the kept blocks of the index's own grid
+    /// (`fine`) or of a coarser layer (`coarse`).
+    fn runs_in<'s>(
+        fine: &'s mut [BlockRuns; KEPT_WIDTHS],
+        coarse: &'s mut [BlockRuns; KEPT_WIDTHS],
+        layer: Layer<'_>,
+        cell: [u64; 3],
+        radius: u64,
+    ) -> &'s [std::ops::Range<usize>] {
+        let kept = if layer.through.is_some() { coarse } else { fine };
+        kept[width_slot(radius)].gather(layer.grid, cell, radius)
     }
 }
 
