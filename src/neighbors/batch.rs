@@ -172,7 +172,7 @@ impl<'a> NeighborIndex<'a> {
             );
             lists
         })?;
-        Ok(NeighborLists::in_input_order(self.grid.ids(), &found))
+        Ok(NeighborLists::from_tasks(self.grid.ids(), found))
     }
 
     /// Checks `neighborhood`, prepares its search and runs `answer` over

@@ -2,8 +2,6 @@
 //! every point of a cloud, and whether a query point counts as its own
 //! neighbour ([`QuerySelf`]).
 
-use crate::kernel::{fill, parallel};
-
 /// Whether a point of the cloud that is itself the query counts among its
 /// own neighbours. Only the query's own index is concerned: its exact
 /// duplicates are other points, and count at distance 0 either way.
@@ -51,6 +49,12 @@ pub struct Neighbor {
 
 /// The neighbours of every point of a cloud, point by point in input order.
 ///
+/// The lists stay where the parallel search wrote them, a block of
+/// neighbouring points per task, with where each point's list is: putting
+/// them in input order would copy every neighbour once more (a hundred and
+/// sixty megabytes for the 20 nearest of a million points) to no gain for
+/// [`NeighborLists::of`] or [`NeighborLists::iter`].
+///
 /// ```
 /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
 ///
@@ -61,10 +65,11 @@ pub struct Neighbor {
 /// assert!(lists.of(2).is_empty());
 /// # Ok::<(), vitreous::Error>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct NeighborLists {
-    offsets: Vec<usize>,
-    neighbors: Vec<Neighbor>,
+    /// Where each point's list is: its task and its place among the task's.
+    places: Vec<(u32, u32)>,
+    tasks: Vec<TaskLists>,
 }
 
 impl NeighborLists {
@@ -78,7 +83,7 @@ impl NeighborLists {
     /// ```
     #[must_use]
     pub fn len(&self) -> usize {
-        self.offsets.len() - 1
+        self.places.len()
     }
 
     /// Whether there are no lists (the cloud was empty).
@@ -108,61 +113,58 @@ impl NeighborLists {
     /// ```
     #[must_use]
     pub fn of(&self, index: usize) -> &[Neighbor] {
-        &self.neighbors[self.offsets[index]..self.offsets[index + 1]]
+        let (task, at) = self.places[index];
+        self.tasks[task as usize].list(at as usize)
     }
 
-    /// Every neighbour of every point, list after list.
+    /// Every point's list, in input order.
     ///
     /// ```
     /// use vitreous::{NeighborIndex, PointCloud, QuerySelf};
     /// let cloud = PointCloud::from(vec![[0.0f32; 3], [2.0, 0.0, 0.0], [2.0, 1.0, 0.0]]);
     /// let lists = NeighborIndex::new(&cloud)?.k_nearest_of_each(2, QuerySelf::Excluded)?;
-    /// assert_eq!(lists.all().len(), 6);
+    /// assert_eq!(lists.iter().map(<[_]>::len).sum::<usize>(), 6);
+    /// assert_eq!(lists.iter().nth(1), Some(lists.of(1)));
     /// # Ok::<(), vitreous::Error>(())
     /// ```
-    #[must_use]
-    pub fn all(&self) -> &[Neighbor] {
-        &self.neighbors
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = &[Neighbor]> + '_ {
+        (0..self.len()).map(|index| self.of(index))
+    }
+}
+
+/// Lists are equal when every point's is, wherever the search kept them.
+impl PartialEq for NeighborLists {
+    fn eq(&self, other: &Self) -> bool {
+        self.len() == other.len() && self.iter().eq(other.iter())
+    }
+}
+
+/// The lists in input order, as a list of lists.
+impl std::fmt::Debug for NeighborLists {
+    fn fmt(&self, formatter: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        formatter.debug_list().entries(self.iter()).finish()
     }
 }
 
 impl NeighborLists {
-    /// The lists the tasks found, each task's in grid order (the grid's
-    /// points have input indices `ids`), put in input order: each point's
-    /// place found first, then the lists copied in parallel, a work unit of
-    /// points each.
-    pub(crate) fn in_input_order(ids: &[u32], found: &[TaskLists]) -> NeighborLists {
-        let len = ids.len();
-        // Where each input index's list sits: its task and its place in it.
-        let mut place = vec![(0u32, 0u32); len];
+    /// The lists the tasks `found`, each task's in grid order (the grid's
+    /// points have input indices `ids`), kept where they are, with where
+    /// each input index's list is.
+    pub(crate) fn from_tasks(ids: &[u32], found: Vec<TaskLists>) -> NeighborLists {
+        let mut places = vec![(0u32, 0u32); ids.len()];
         let mut position = 0;
         for (task, lists) in found.iter().enumerate() {
             for at in 0..lists.len() {
-                place[ids[position] as usize] = (task as u32, at as u32);
+                places[ids[position] as usize] = (task as u32, at as u32);
                 position += 1;
             }
         }
-        let list = |&(task, at): &(u32, u32)| found[task as usize].list(at as usize);
-        let mut offsets = Vec::with_capacity(len + 1);
-        offsets.push(0);
-        for place in &place {
-            offsets.push(offsets[offsets.len() - 1] + list(place).len());
-        }
-        let units = parallel::ranges(len, parallel::CHUNK_LEN);
-        let unit_lens: Vec<usize> = units
-            .iter()
-            .map(|unit| offsets[unit.end] - offsets[unit.start])
-            .collect();
-        let neighbors = fill::fill_pieces(&unit_lens, |unit, piece| {
-            for place in &place[units[unit].clone()] {
-                piece.extend_from_slice(list(place));
-            }
-        });
-        NeighborLists { offsets, neighbors }
+        NeighborLists { places, tasks: found }
     }
 }
 
 /// The lists one task found, in its grid order.
+#[derive(Clone)]
 pub(crate) struct TaskLists {
     ends: Vec<usize>,
     neighbors: Vec<Neighbor>,
