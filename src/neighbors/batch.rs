@@ -244,7 +244,7 @@ impl<'a> NeighborIndex<'a> {
             match *search {
                 Search::Nearest(k) => {
                     let own_cell = self.grid.cell_of(query);
-                    if !self.k_nearest_in_blocks(query, own_cell, skip, k, &mut scratch, &mut found) {
+                    if !self.k_nearest_in_blocks(query, own_cell, (skip, true), k, &mut scratch, &mut found) {
                         self.k_nearest_of_isolated(query, skip, k, &mut scratch, &mut found);
                     }
                 }

@@ -65,6 +65,11 @@ impl BlockCopy {
         &self.faces
     }
 
+    /// How many points the copied block holds.
+    pub(crate) fn len(&self) -> usize {
+        self.len
+    }
+
     /// Whether the copied block holds the whole grid.
     pub(crate) fn covers_grid(&self) -> bool {
         self.covers_grid

@@ -171,7 +171,7 @@ impl<'a> NeighborIndex<'a> {
         let mut scratch = Scratch::default();
         let mut found = Vec::with_capacity(k);
         let own_cell = self.grid.cell_of(query);
-        if !self.k_nearest_in_blocks(query, own_cell, None, k, &mut scratch, &mut found) {
+        if !self.k_nearest_in_blocks(query, own_cell, (None, false), k, &mut scratch, &mut found) {
             self.k_nearest_by_tree(query, None, k, &mut scratch, &mut found);
         }
         Ok(found)
@@ -277,13 +277,17 @@ impl<'a> NeighborIndex<'a> {
 
     /// The `k` nearest of `query` (skipping the point `skip`) into `found`,
     /// from blocks of 1 cell up to [`MAX_BLOCK_RADIUS`] around
-    /// `cell`; `false` when none of them settles it.
+    /// `cell`; `false` when none of them settles it. With `leave_sparse`,
+    /// also `false` at once when the block of 1 cell holds fewer than `k`
+    /// points in all: a batch query hands such a point (a flying pixel in
+    /// empty space) to a coarser grid, which settles it for less than the
+    /// 5 x 5 x 5 and 7 x 7 x 7 cells of this one would.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn k_nearest_in_blocks(
         &self,
         query: [f32; 3],
         cell: [u64; 3],
-        skip: Option<u32>,
+        (skip, leave_sparse): (Option<u32>, bool),
         k: usize,
         scratch: &mut Scratch,
         found: &mut Vec<Neighbor>,
@@ -320,7 +324,7 @@ impl<'a> NeighborIndex<'a> {
                     return true;
                 }
             }
-            if covers {
+            if covers || (leave_sparse && radius == 1 && scratch.copied_len() < k) {
                 break;
             }
         }

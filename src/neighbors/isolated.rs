@@ -160,7 +160,7 @@ mod tests {
         let cell = index.grid.cell_of(query);
         let (mut scratch, mut found) = (Scratch::default(), Vec::new());
         let skip = Some(lonely as u32);
-        assert!(!index.k_nearest_in_blocks(query, cell, skip, 6, &mut scratch, &mut found));
+        assert!(!index.k_nearest_in_blocks(query, cell, (skip, false), 6, &mut scratch, &mut found));
         assert!(index.k_nearest_on_coarse(query, skip, 6, &mut scratch, &mut found));
         let expected = index.k_nearest_of_each(6, QuerySelf::Excluded).unwrap();
         let mut brute: Vec<(f32, u32)> = (0..lonely)

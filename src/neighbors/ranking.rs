@@ -218,6 +218,11 @@ impl Scratch {
         self.keys_up_to(kept, cut, skip) >= k
     }
 
+    /// How many points the copied block of 1 cell holds.
+    pub(crate) fn copied_len(&self) -> usize {
+        self.copy.len()
+    }
+
     /// The squared distances from `query` of the points of the block of 1
     /// cell around `cell` of the index's own `grid` within `threshold`, and
     /// their indices, at the front of `self.near` and `self.near_ids`;
