@@ -135,11 +135,11 @@ fn skills(c: &mut Criterion) {
             BenchmarkId::new("indices_away_from (a third, 1 mm)", &label),
             |b| b.iter(|| cloud.indices_away_from(black_box(&background), 1.0).unwrap()),
         );
-        let (_, background_tree) = tree_of(&background);
         group.bench_function(
-            BenchmarkId::new("reference: kiddo nearest of each", &label),
+            BenchmarkId::new("reference: kiddo build and nearest of each", &label),
             |b| {
                 b.iter(|| {
+                    let (_, background_tree) = tree_of(black_box(&background));
                     points
                         .par_iter()
                         .map(|p| {

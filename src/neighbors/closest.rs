@@ -12,6 +12,7 @@ use crate::neighbors::block_copy::BlockCopy;
 use crate::neighbors::centred::centre;
 use crate::neighbors::index::{MAX_BLOCK_RADIUS, NeighborIndex};
 use crate::neighbors::lists::Neighbor;
+use crate::neighbors::radix_sort;
 use crate::neighbors::ranking::{Scratch, key_of, neighbor_of};
 use crate::neighbors::search::{inside_distance, squared_limit};
 
@@ -242,7 +243,20 @@ impl NeighborIndex<'_> {
     /// before they moved a little, is where the sort starts from: the order
     /// found is the same, and found faster.
     pub(crate) fn query_order(&self, queries: &[[f32; 3]], previous: Option<&[u32]>) -> Vec<u32> {
-        let [nx, ny, _] = self.grid.dims;
+        let [nx, ny, nz] = self.grid.dims;
+        let cells = nx.saturating_mul(ny).saturating_mul(nz);
+        if previous.is_none() && cells <= u64::from(u32::MAX) {
+            // Cell keys above indices already ascending: a stable radix
+            // sort by the key's bits gives the same order for less than
+            // comparing whole pairs.
+            let key_bits = (u64::BITS - (cells.max(2) - 1).leading_zeros()).max(1);
+            let packed = parallel::map_collect_enumerated(queries, |index, &query| {
+                let [x, y, z] = self.grid.cell_of(query);
+                ((z * ny + y) * nx + x) << 32 | index as u64
+            });
+            let sorted = radix_sort::sort_by_bits(packed, 32..32 + key_bits);
+            return parallel::map_collect(&sorted, |&value| value as u32);
+        }
         let keyed_at = |index: usize| {
             let [x, y, z] = self.grid.cell_of(queries[index]);
             ((z * ny + y) * nx + x, index as u32)

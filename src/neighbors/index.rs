@@ -12,7 +12,6 @@ use nalgebra::{Point3, Vector3};
 
 use crate::cloud::PointCloud;
 use crate::error::{Error, Result};
-use crate::kernel::parallel;
 use crate::neighbors::centred::{Centred, centre};
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::lists::Neighbor;
@@ -206,36 +205,6 @@ impl<'a> NeighborIndex<'a> {
         } else {
             self.within_radius_by_tree(query, radius, scratch, found);
         }
-    }
-
-    /// `decide(point, neighbours)` for each of `points` with its neighbours
-    /// within `radius` (inclusive, as [`NeighborIndex::within_radius`]), in
-    /// parallel chunks that reuse the search's buffers: many outside queries
-    /// without a list per query.
-    pub(crate) fn decide_within_radius<F>(
-        &self,
-        points: &[Point3<f32>],
-        radius: f64,
-        decide: F,
-    ) -> Result<Vec<bool>>
-    where
-        F: Fn(&Point3<f32>, &[Neighbor]) -> bool + Sync + Send,
-    {
-        crate::check::positive("radius", radius)?;
-        let chunks = parallel::map_chunks(points, |_, chunk| {
-            let mut scratch = Scratch::default();
-            let mut found = Vec::new();
-            chunk
-                .iter()
-                .map(|point| {
-                    let query = self.query_point(point.cast::<f64>())?;
-                    found.clear();
-                    self.search_radius(query, radius, &mut scratch, &mut found);
-                    Ok(decide(point, &found))
-                })
-                .collect::<Result<Vec<bool>>>()
-        });
-        Ok(chunks.into_iter().collect::<Result<Vec<_>>>()?.concat())
     }
 
     pub(super) fn check_k(&self, k: usize, available: usize) -> Result<()> {
