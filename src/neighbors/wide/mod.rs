@@ -72,13 +72,9 @@ impl Wide {
         if let Some(avx2) = self.avx2 {
             return avx2::within(avx2, columns, count, query, threshold, near);
         }
-        let [xs, ys, zs] = columns;
         let mut kept = 0;
         for at in 0..count {
-            let dx = xs[at] - query[0];
-            let dy = ys[at] - query[1];
-            let dz = zs[at] - query[2];
-            let squared = dx * dx + dy * dy + dz * dz;
+            let squared = squared_at(columns, at, query);
             near[kept] = squared;
             kept += usize::from(squared <= threshold);
         }
@@ -110,13 +106,9 @@ impl Wide {
         if let Some(avx2) = self.avx2 {
             return avx2::pack_within(avx2, (columns, ids), count, (query, threshold), near, near_ids);
         }
-        let [xs, ys, zs] = columns;
         let mut kept = 0;
         for at in 0..count {
-            let dx = xs[at] - query[0];
-            let dy = ys[at] - query[1];
-            let dz = zs[at] - query[2];
-            let squared = dx * dx + dy * dy + dz * dz;
+            let squared = squared_at(columns, at, query);
             near[kept] = squared;
             near_ids[kept] = ids[at];
             kept += usize::from(squared <= threshold);
@@ -145,12 +137,8 @@ impl Wide {
             return avx2::for_each_within(avx2, columns, runs, query, threshold, kept);
         }
         let mut kept = kept;
-        let [xs, ys, zs] = columns;
         for at in runs.iter().flat_map(Clone::clone) {
-            let dx = xs[at] - query[0];
-            let dy = ys[at] - query[1];
-            let dz = zs[at] - query[2];
-            let squared = dx * dx + dy * dy + dz * dz;
+            let squared = squared_at(columns, at, query);
             if squared <= threshold {
                 kept(at, squared);
             }
@@ -254,6 +242,16 @@ pub(super) fn lanes_at<const N: usize>(values: &[f32], at: usize) -> [f32; N] {
     let mut lanes = [0.0; N];
     lanes[..tail.len()].copy_from_slice(tail);
     lanes
+}
+
+/// The squared distance `(dx² + dy²) + dz²` from `query` to the point at
+/// `at` of `columns`: the scalar loops' measure, the vector lanes' too.
+#[inline(always)]
+fn squared_at([xs, ys, zs]: [&[f32]; 3], at: usize, query: [f32; 3]) -> f32 {
+    let dx = xs[at] - query[0];
+    let dy = ys[at] - query[1];
+    let dz = zs[at] - query[2];
+    dx * dx + dy * dy + dz * dz
 }
 
 #[cfg(test)]
