@@ -107,10 +107,10 @@ impl Wide {
             return avx2::pack_within(avx2, (columns, ids), count, (query, threshold), near, near_ids);
         }
         let mut kept = 0;
-        for at in 0..count {
+        for (at, &id) in ids[..count].iter().enumerate() {
             let squared = squared_at(columns, at, query);
             near[kept] = squared;
-            near_ids[kept] = ids[at];
+            near_ids[kept] = id;
             kept += usize::from(squared <= threshold);
         }
         kept
