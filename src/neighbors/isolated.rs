@@ -5,11 +5,11 @@
 //! for the index when a batch query first meets such a point, settle most
 //! of them; the k-d tree answers the rest.
 //!
-//! A k-d tree query costs several times a whole block's measure at the
-//! density such points live in, and a cloud with 5% of them spent a sixth
-//! of its k-nearest batch in the tree. The coarse blocks measure the same
-//! f32 distances and rank the same keys, so the answer does not depend on
-//! which of them settles it.
+//! A k-d tree query costs more than measuring a whole coarse block at the
+//! density such points live in, and a scan with many flying pixels spent
+//! much of its k-nearest batch in the tree. The coarse blocks measure the
+//! same f32 distances and rank the same keys, so the answer does not depend
+//! on which of them settles it.
 
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::Neighbor;

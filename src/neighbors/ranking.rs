@@ -119,10 +119,11 @@ pub(crate) struct Scratch {
     pub(crate) reach: Option<f32>,
     /// The loops the candidates are measured with.
     wide: Wide,
-    /// The block of 1 cell around the last k-nearest query's cell, copied
-    /// whole, with the distances and indices of its points within a
-    /// threshold of the query.
+    /// The block of 1 cell of the index's own grid around the last query's
+    /// cell, copied whole.
     copy: BlockCopy,
+    /// The squared distances of the copied points within a query's
+    /// threshold, and their indices.
     near: Vec<f32>,
     near_ids: Vec<u32>,
     /// How often the coarse grid settled this task's isolated queries.
