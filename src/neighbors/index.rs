@@ -15,9 +15,9 @@ use crate::error::{Error, Result};
 use crate::neighbors::centred::{Centred, centre};
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::lists::Neighbor;
-use crate::neighbors::ranking::{Layer, Scratch, finish_radius, neighbor_of, push_keys, select_nearest};
+use crate::neighbors::ranking::{Layer, Scratch, finish_radius, push_keys, take_nearest};
 use crate::neighbors::scale::typical_kth_distance;
-use crate::neighbors::search::{inside_distance, squared_limit};
+use crate::neighbors::search::block_limit;
 use crate::neighbors::tree::NeighbourTree;
 use crate::neighbors::wide::Wide;
 
@@ -268,12 +268,7 @@ impl<'a> NeighborIndex<'a> {
             // a block is a fraction of its volume). The previous query's
             // reach, a little widened, is tried first: when k points are
             // within it, they are the k nearest, and far fewer are ranked.
-            let covers = self.grid.block_covers_grid(cell, radius);
-            let limit = if covers {
-                f32::INFINITY
-            } else {
-                squared_limit(inside_distance(query, &self.grid.block_faces(cell, radius)).max(0.0))
-            };
+            let (covers, limit) = block_limit(&self.grid, cell, radius, query);
             let guess = scratch
                 .reach
                 .map(|reach| reach * REACH_MARGIN)
@@ -285,10 +280,8 @@ impl<'a> NeighborIndex<'a> {
                     scratch.block_keys(Layer::fine(&self.grid), cell, radius, query, skip, threshold);
                     scratch.keys.len() >= k
                 };
-                let keys = &mut scratch.keys;
                 if enough {
-                    select_nearest(keys, k);
-                    found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
+                    take_nearest(&mut scratch.keys, k, found);
                     scratch.reach = Some(found[found.len() - 1].squared_distance);
                     return true;
                 }
@@ -334,8 +327,7 @@ impl<'a> NeighborIndex<'a> {
             self.keys_in_tree_ball(query, skip, reach, keys);
         }
         let k = k.min(keys.len());
-        select_nearest(keys, k);
-        found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
+        take_nearest(keys, k, found);
     }
 
     /// The tree over the grid's points (items are grid positions), built
@@ -443,7 +435,7 @@ mod tests {
     use proptest::prelude::*;
 
     use super::*;
-    use crate::neighbors::ranking::key_of;
+    use crate::neighbors::ranking::{key_of, neighbor_of};
 
     proptest! {
         #[test]

@@ -13,8 +13,8 @@
 
 use crate::neighbors::index::NeighborIndex;
 use crate::neighbors::lists::Neighbor;
-use crate::neighbors::ranking::{Layer, Scratch, neighbor_of, select_nearest};
-use crate::neighbors::search::{MAX_CANDIDATES, inside_distance, squared_limit};
+use crate::neighbors::ranking::{Layer, Scratch, take_nearest};
+use crate::neighbors::search::{MAX_CANDIDATES, block_limit};
 
 /// Cells of the coarse grid, in cells of the index's own grid along each
 /// axis: its block of 2 cells reaches 8 of the fine grid's around the
@@ -76,17 +76,10 @@ impl NeighborIndex<'_> {
             if candidates > MAX_CANDIDATES {
                 return false;
             }
-            let covers = coarse.block_covers_grid(cell, radius);
-            let limit = if covers {
-                f32::INFINITY
-            } else {
-                squared_limit(inside_distance(query, &coarse.block_faces(cell, radius)).max(0.0))
-            };
+            let (covers, limit) = block_limit(coarse, cell, radius, query);
             scratch.block_keys(layer, cell, radius, query, skip, limit);
-            let keys = &mut scratch.keys;
-            if keys.len() >= k {
-                select_nearest(keys, k);
-                found.extend(keys[..k].iter().map(|&key| neighbor_of(key)));
+            if scratch.keys.len() >= k {
+                take_nearest(&mut scratch.keys, k, found);
                 return true;
             }
             if covers {

@@ -57,6 +57,13 @@ pub(crate) fn finish_radius(keys: &mut Vec<u64>, radius: f64, max: Option<usize>
     found.extend(keys[..kept].iter().map(|&key| neighbor_of(key)));
 }
 
+/// The neighbours of the `count` smallest of `keys`, nearest first, onto
+/// `found`.
+pub(crate) fn take_nearest(keys: &mut [u64], count: usize, found: &mut Vec<Neighbor>) {
+    select_nearest(keys, count);
+    found.extend(keys[..count].iter().map(|&key| neighbor_of(key)));
+}
+
 /// Up to this many keys are sorted whole rather than selected from first:
 /// the standard library sorts so few with a branch-free network.
 const WHOLE_SORT: usize = 32;

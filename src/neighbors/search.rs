@@ -249,6 +249,21 @@ pub(crate) fn inside_distance(query: [f32; 3], faces: &[(f64, f64); 3]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Whether the block within `radius` cells of `cell` of `grid` holds the
+/// whole grid, and the f32 squared distances from `query` surely shorter
+/// than the way out of it (all of them when it holds the whole grid): k
+/// points within that settle a k-nearest query, as no point outside can be
+/// nearer.
+#[inline(always)]
+pub(crate) fn block_limit(grid: &NeighborGrid, cell: [u64; 3], radius: u64, query: [f32; 3]) -> (bool, f32) {
+    if grid.block_covers_grid(cell, radius) {
+        (true, f32::INFINITY)
+    } else {
+        let inside = inside_distance(query, &grid.block_faces(cell, radius));
+        (false, squared_limit(inside.max(0.0)))
+    }
+}
+
 /// The f32 squared distances that are surely shorter than `distance`.
 #[inline(always)]
 pub(crate) fn squared_limit(distance: f64) -> f32 {
