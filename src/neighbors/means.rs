@@ -5,8 +5,11 @@
 //! the 3 x 3 x 3 cells around it, then from 5 x 5 x 5 those whose 3 x 3 x 3
 //! cells held more than k points. Before that, the points of blocks many
 //! times denser than typical go to a finer grid of their own region
-//! ([`crate::neighbors::dense`]). A coarser grid of whole cells sized for
-//! the points still pending (isolated ones) answers those, widening its
+//! ([`crate::neighbors::dense`]). The points still pending (isolated ones)
+//! are searched among themselves, which settles those that no other point
+//! can be nearer and those beside a surface within a few cells
+//! ([`crate::neighbors::sparse`]). A coarser grid of whole cells sized for
+//! the points pending before that answers the rest, widening its
 //! search while few remain, and when many remain a grid coarser still,
 //! sized for them (a lidar's far returns are far sparser than its
 //! mid-range, which sized the first). The points whose coarse block held
@@ -25,6 +28,7 @@ use crate::neighbors::ladder::climb;
 use crate::neighbors::scale::{typical_kth_distance, typical_kth_scale};
 use crate::neighbors::search::{MAX_CANDIDATES, Pending, Slot, search};
 use crate::neighbors::slots::MeanSlots;
+use crate::neighbors::sparse::{FEWEST, answer_among_themselves};
 use crate::neighbors::tree::answer_with_tree;
 
 /// Cell size of the first grid, in typical k-th neighbour distances.
@@ -87,20 +91,81 @@ pub(crate) fn mean_neighbor_distances(
     high: [f64; 3],
     k: usize,
 ) -> Result<NeighborMeans> {
-    means_with_cap(points, low, high, k, (MAX_CANDIDATES, CROWDED_BLOCK * (k + 1)))
+    means_with_cap(
+        points,
+        (low, high),
+        (k, FEWEST),
+        (MAX_CANDIDATES, CROWDED_BLOCK * (k + 1)),
+    )
 }
 
 /// [`mean_neighbor_distances`] measuring blocks of at most `max_candidates`
-/// points and taking blocks of more than `crowded` points to a finer grid
-/// (the tests lower both to reach every path on small clouds).
+/// points, taking blocks of more than `crowded` points to a finer grid and
+/// searching the unsettled points among themselves when at least `fewest`
+/// are left (the tests lower all three to reach every path on small
+/// clouds).
 fn means_with_cap(
     points: &[[f32; 3]],
-    low: [f64; 3],
-    high: [f64; 3],
-    k: usize,
-    (max_candidates, crowded): (usize, usize),
+    (low, high): ([f64; 3], [f64; 3]),
+    (k, fewest): (usize, usize),
+    caps: (usize, usize),
 ) -> Result<NeighborMeans> {
     let means = MeanSlots::new(points.len());
+    let indices = fill_means(points, (low, high), (k, fewest), caps, &means)?;
+    Ok(NeighborMeans {
+        means: means.into_means(),
+        indices,
+    })
+}
+
+/// The mean distance of each of `points` (finite, more than `k`) to its
+/// `k` nearest other points, and the f32 squared distance of the farthest
+/// of its k + 1 nearest (its reach), both in the order of `points`; blocks
+/// capped as `caps` (see [`means_with_cap`]). The points these leave
+/// unsettled are not searched among themselves again: a cloud's isolated
+/// points are few, and a second round over theirs cost more than it saved.
+pub(crate) fn means_and_reaches(
+    points: &[[f32; 3]],
+    k: usize,
+    caps: (usize, usize),
+) -> Result<(Vec<f64>, Vec<f32>)> {
+    let (low, high) = bounds_of(points);
+    let slots = MeanSlots::with_reaches(points.len());
+    let indices = fill_means(points, (low, high), (k, usize::MAX), caps, &slots)?;
+    let (found_means, found_reaches) = slots.into_means_and_reaches();
+    let found_reaches = found_reaches.expect("slots made with reaches");
+    let mut means = vec![f64::NAN; points.len()];
+    let mut reaches = vec![f32::NAN; points.len()];
+    for ((&index, mean), reach) in indices.iter().zip(found_means).zip(found_reaches) {
+        means[index as usize] = mean;
+        reaches[index as usize] = reach;
+    }
+    Ok((means, reaches))
+}
+
+/// The bounding box of `points` (finite, at least one).
+fn bounds_of(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
+    points.iter().fold(
+        ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
+        |(low, high), point| {
+            (
+                [0, 1, 2].map(|axis| low[axis].min(f64::from(point[axis]))),
+                [0, 1, 2].map(|axis| high[axis].max(f64::from(point[axis]))),
+            )
+        },
+    )
+}
+
+/// Finds every point's mean (see [`mean_neighbor_distances`]) and records
+/// it in `means` at its position in the fine grid; returns each position's
+/// input index.
+fn fill_means(
+    points: &[[f32; 3]],
+    (low, high): ([f64; 3], [f64; 3]),
+    (k, fewest): (usize, usize),
+    (max_candidates, crowded): (usize, usize),
+    means: &MeanSlots,
+) -> Result<Vec<u32>> {
     let scale = typical_kth_scale(points, k);
     let cells = if scale.dimension > VOLUME_DIMENSION {
         VOLUME_CELLS
@@ -109,13 +174,13 @@ fn means_with_cap(
     };
     let fine_size = scale.distance * cells;
     let fine = NeighborGrid::new(points, low, high, fine_size);
-    let everything = search_crowded_blocks(&fine, k, (max_candidates, crowded), &means);
+    let everything = search_crowded_blocks(&fine, k, (max_candidates, crowded), means);
     let first = search(
         &fine,
         &everything,
         (k, 1, max_candidates),
         f64::INFINITY,
-        &means,
+        means,
         Slot::Position,
     );
     let second = search(
@@ -123,38 +188,44 @@ fn means_with_cap(
         &first.crowded,
         (k, 2, max_candidates),
         f64::INFINITY,
-        &means,
+        means,
         Slot::Position,
     );
-    let (pending, overfull) = Pending {
+    let unsettled = Pending {
         crowded: second.crowded,
         isolated: [first.isolated, second.isolated].concat(),
         overfull: [first.overfull, second.overfull].concat(),
     }
     .into_retry_and_overfull();
+    let sizing = unsettled.0.clone();
+    let (pending, overfull) =
+        answer_among_themselves(&fine, unsettled, (k, fewest), (max_candidates, crowded), means)?;
     let left = if pending.is_empty() && overfull.is_empty() {
         Vec::new()
     } else {
         let coarse_cap = max_candidates.saturating_mul(COARSE_CAP);
-        let coarser = search_coarser(points, &fine, (&pending, &overfull), (k, coarse_cap), &means);
+        let coarser = search_coarser(
+            points,
+            &fine,
+            (&pending, &overfull, &sizing),
+            (k, coarse_cap),
+            means,
+        );
         let mut left = climb(
             &fine,
             coarser.overfull,
             coarser.first_factor,
             (k, coarse_cap),
-            &means,
+            means,
         );
         left.extend(coarser.left);
         left
     };
     let indices = fine.into_ids();
     if !left.is_empty() {
-        answer_with_tree(points, &indices, &left, k, &means)?;
+        answer_with_tree(points, &indices, &left, k, means)?;
     }
-    Ok(NeighborMeans {
-        means: means.into_means(),
-        indices,
-    })
+    Ok(indices)
 }
 
 /// What [`search_coarser`] leaves, as positions in the fine grid.
@@ -169,25 +240,30 @@ struct Coarser {
 }
 
 /// Searches grids of whole cells of `fine` sized for the `pending` points
-/// (positions in `fine`, ascending), widening while few remain and sizing a
-/// coarser grid for those left when many are; records the means it finds
-/// and returns the positions in `fine` it leaves. The `overfull` points
-/// (positions in `fine`, ascending) are searched too when they and the
-/// points left are few enough.
+/// (positions in `fine`, ascending), the first for the `sizing` points (the
+/// pending points before those answered among themselves: the few left are
+/// the ones beside denser parts, and a grid sized for their sparseness
+/// alone would put much of those parts in their blocks), widening while few
+/// remain and sizing a coarser grid for those left when many are; records
+/// the means it finds and returns the positions in `fine` it leaves. The
+/// `overfull` points (positions in `fine`, ascending) are searched too
+/// when they and the points left are few enough.
 fn search_coarser(
     points: &[[f32; 3]],
     fine: &NeighborGrid,
-    (pending, overfull): (&[u32], &[u32]),
+    (pending, overfull, sizing): (&[u32], &[u32], &[u32]),
     (k, max_candidates): (usize, usize),
     means: &MeanSlots,
 ) -> Coarser {
+    let mut sizing = Some(sizing);
     let mut pending = pending.to_vec();
     let mut overfull = overfull.to_vec();
     let mut factor = 1;
     let mut first_factor = None;
     for _ in 0..COARSE_LEVELS {
-        let size = if pending.len() > k {
-            let sparse: Vec<[f32; 3]> = pending
+        let sizers = sizing.take().unwrap_or(&pending);
+        let size = if sizers.len() > k {
+            let sparse: Vec<[f32; 3]> = sizers
                 .iter()
                 .map(|&position| points[fine.ids()[position as usize] as usize])
                 .collect();
@@ -367,10 +443,11 @@ pub(crate) mod tests {
             k in 1usize..24,
             max_candidates in prop_oneof![Just(MAX_CANDIDATES), 30usize..400],
             crowded in prop_oneof![Just(usize::MAX), 30usize..300],
+            fewest in prop_oneof![Just(FEWEST), 1usize..40],
         ) {
             prop_assume!(points.len() > k);
-            let (low, high) = bounds(&points);
-            let found = means_with_cap(&points, low, high, k, (max_candidates, crowded)).unwrap();
+            let bounds = bounds(&points);
+            let found = means_with_cap(&points, bounds, (k, fewest), (max_candidates, crowded)).unwrap();
             let mut means = vec![f64::NAN; points.len()];
             for (&mean, &index) in found.means.iter().zip(&found.indices) {
                 means[index as usize] = mean;
@@ -392,6 +469,36 @@ pub(crate) mod tests {
             for (mean, expected) in means.iter().zip(&expected) {
                 prop_assert_eq!(mean.to_bits(), expected.to_bits());
             }
+        }
+    }
+
+    /// A plate, and points above it from just over it to far above: those
+    /// the plate's grid leaves are answered among themselves, beside the
+    /// plate from the rows of a ball, and the rest on the coarse grids.
+    #[test]
+    fn points_above_a_plate_get_the_brute_force_means() {
+        let mut points: Vec<[f32; 3]> = (0..3600)
+            .map(|index| [(index % 60) as f32, (index / 60) as f32, 0.0])
+            .collect();
+        // A fixed scatter: heights from 1.5 to 60, over the whole plate.
+        points.extend((0..700u32).map(|step| {
+            let turn = step as f32 * 2.399_963;
+            let spread = (step as f32 / 700.0).sqrt() * 30.0;
+            [
+                30.0 + spread * turn.cos(),
+                30.0 + spread * turn.sin(),
+                1.5 + (step * 37 % 700) as f32 * 0.084,
+            ]
+        }));
+        let k = 12;
+        let found = means_with_cap(&points, bounds(&points), (k, 1), (MAX_CANDIDATES, usize::MAX)).unwrap();
+        let expected = brute_force(&points, k);
+        for (&mean, &index) in found.means.iter().zip(&found.indices) {
+            assert_eq!(
+                mean.to_bits(),
+                expected[index as usize].to_bits(),
+                "point {index}"
+            );
         }
     }
 

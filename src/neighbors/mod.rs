@@ -14,8 +14,11 @@
 //!   query on the nearest cells first, `closest` its nearest-within query
 //!   for points outside the cloud (registration's correspondences), which
 //!   measures a query's 3 x 3 x 3 cells copied whole (`block_copy`).
-//! - [`means`]: the driver. Sizes a fine grid, searches it, hands what it
-//!   cannot settle to a coarse grid and then to the tree.
+//! - [`means`]: the driver. Sizes a fine grid, searches it, answers what it
+//!   cannot settle among those points themselves where no other point can
+//!   be nearer (`sparse`, with `occupancy`'s bitmaps of the other points'
+//!   cells, and `ball`'s rows of cells around those beside a surface), and
+//!   hands the rest to a coarse grid and then to the tree.
 //! - [`search`]: one pass of queries over a grid: each query measured against
 //!   the block of cells around its own, answered when no point outside the
 //!   block can be nearer.
@@ -33,6 +36,7 @@
 //! exact fixed point, so a point's answer does not depend on which path found
 //! it or on the thread count.
 
+mod ball;
 pub(crate) mod batch;
 mod block_copy;
 pub(crate) mod candidates;
@@ -47,10 +51,12 @@ mod ladder;
 pub(crate) mod lists;
 pub(crate) mod means;
 pub(crate) mod nearest;
+mod occupancy;
 pub(crate) mod radix_sort;
 pub(crate) mod ranking;
 pub(crate) mod scale;
 pub(crate) mod search;
 pub(crate) mod slots;
+mod sparse;
 pub(crate) mod tree;
 pub(crate) mod wide;

@@ -22,7 +22,7 @@ const QUERIES_PER_TASK: usize = 4096;
 /// Relative margin by which a candidate's squared distance must stay inside
 /// the block's faces: far above the rounding of the cell assignment (f64)
 /// and of the f32 distances.
-const FACE_MARGIN: f64 = 1e-5;
+pub(crate) const FACE_MARGIN: f64 = 1e-5;
 
 /// The most points a block may hold for its queries to be measured, unless
 /// the caller lifts the cap: a query against more (a sparse point beside a
@@ -106,9 +106,9 @@ pub(crate) fn search(
         // Recorded after the search, in a loop of nothing else: a store
         // that misses the cache (a slot far from the last) held up the
         // search's own stores behind it.
-        for (&position, &mean) in queries.iter().zip(&found) {
+        for (&position, &(mean, reach)) in queries.iter().zip(&found) {
             if !mean.is_nan() {
-                means.set(slot.of(grid, position), mean);
+                means.set(slot.of(grid, position), mean, reach);
             }
         }
         pending
@@ -143,11 +143,12 @@ struct Scratch<'a> {
 }
 
 impl Kernel for SearchTask<'_> {
-    /// Each query's mean (NaN while pending) and the pending queries.
-    type Output = (Vec<f64>, Pending);
+    /// Each query's mean (NaN while pending) and reach, and the pending
+    /// queries.
+    type Output = (Vec<(f64, f32)>, Pending);
 
     #[inline(always)]
-    fn run(self) -> (Vec<f64>, Pending) {
+    fn run(self) -> (Vec<(f64, f32)>, Pending) {
         let grid = self.grid;
         let side = 2 * self.radius as usize + 1;
         let mut cursors = vec![None::<usize>; side * side];
@@ -160,7 +161,7 @@ impl Kernel for SearchTask<'_> {
             isolated: Vec::new(),
             overfull: Vec::new(),
         };
-        let mut found = vec![f64::NAN; self.queries.len()];
+        let mut found = vec![(f64::NAN, f32::NAN); self.queries.len()];
         let mut reach = None;
         let mut cell = None::<usize>;
         let mut faces = [(0.0, 0.0); 3];
@@ -183,7 +184,7 @@ impl Kernel for SearchTask<'_> {
             let query = grid.coordinates.each_ref().map(|axis| axis[position as usize]);
             match mean_distance(query, (&faces, self.bound), reach, self.k, &mut scratch) {
                 Some((mean, farthest)) => {
-                    *slot = mean;
+                    *slot = (mean, farthest);
                     reach = Some(farthest);
                 }
                 None => pending.crowded.push(position),

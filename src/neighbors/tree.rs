@@ -36,10 +36,11 @@ pub(crate) fn answer_with_tree(
             .nearest_n::<SquaredEuclidean<f32>>(wanted)
             .execute();
         let squared: Vec<f32> = neighbors.iter().map(|neighbor| neighbor.distance).collect();
-        nearest::mean_root(Wide::new(false), &squared, k)
+        let reach = squared.iter().copied().fold(0.0, f32::max);
+        (nearest::mean_root(Wide::new(false), &squared, k), reach)
     });
-    for (&slot, mean) in slots.iter().zip(answers) {
-        means.set(slot, mean);
+    for (&slot, (mean, reach)) in slots.iter().zip(answers) {
+        means.set(slot, mean, reach);
     }
     Ok(())
 }
