@@ -18,7 +18,7 @@ use crate::neighbors::wide::Wide;
 
 /// The widest ball searched, in cells of the grid: a wider one crosses so
 /// many rows that the coarse grids answer it for less.
-pub(crate) const WIDEST_BALL: f64 = 32.0;
+const WIDEST_BALL: f64 = 32.0;
 
 /// Points kept, in multiples of k + 1, before the farthest are dropped and
 /// the reach shrinks to the rest.
@@ -104,7 +104,8 @@ impl<'a> BallSearch<'a> {
     /// The mean distance of `query` to its `k` nearest other points and
     /// the squared distance of the farthest of its k + 1 nearest (itself
     /// included), given a squared `reach` that at least k + 1 points of the
-    /// grid are within; `None` when fewer are found (never, when the reach
+    /// grid are within; `None` when that ball is wider than
+    /// [`WIDEST_BALL`] cells, or when fewer are found (never, when the reach
     /// holds them). `near` is a reusable buffer.
     pub(crate) fn mean_within(
         &self,
@@ -113,6 +114,9 @@ impl<'a> BallSearch<'a> {
         k: usize,
         near: &mut Vec<f32>,
     ) -> Option<(f64, f32)> {
+        if self.radius_in_cells(reach) > WIDEST_BALL {
+            return None;
+        }
         self.gather_within(query, reach, k, near);
         if near.len() <= k {
             return None;
@@ -242,9 +246,13 @@ mod tests {
                 let reach = loose[k];
                 let exact = sorted_squared(&points, pixel)[k];
                 for ball in [&with_table, &without_table] {
-                    let (mean, farthest) = ball.mean_within(pixel, reach, k, &mut near).expect("the reach holds k + 1");
-                    prop_assert_eq!(mean.to_bits(), means[index].to_bits());
-                    prop_assert_eq!(farthest, exact);
+                    match ball.mean_within(pixel, reach, k, &mut near) {
+                        Some((mean, farthest)) => {
+                            prop_assert_eq!(mean.to_bits(), means[index].to_bits());
+                            prop_assert_eq!(farthest, exact);
+                        }
+                        None => prop_assert!(ball.radius_in_cells(reach) > WIDEST_BALL),
+                    }
                 }
             }
         }

@@ -14,7 +14,7 @@
 
 use crate::error::Result;
 use crate::kernel::parallel;
-use crate::neighbors::ball::{BallSearch, WIDEST_BALL};
+use crate::neighbors::ball::BallSearch;
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::means::means_and_reaches;
 use crate::neighbors::occupancy::Occupancy;
@@ -69,7 +69,7 @@ pub(crate) fn answer_among_themselves(
                 let (point, reach) = (sparse[index], reaches[index]);
                 if others.none_within(point, reach) {
                     Some((sparse_means[index], reach))
-                } else if ball.has_table() && ball.radius_in_cells(reach) <= WIDEST_BALL {
+                } else if ball.has_table() {
                     ball.mean_within(point, reach, k, &mut near)
                 } else {
                     None
@@ -78,7 +78,6 @@ pub(crate) fn answer_among_themselves(
             .collect::<Vec<_>>()
     })
     .concat();
-
     let mut is_left = vec![false; fine.ids().len()];
     for (&position, answer) in unsettled.iter().zip(answers) {
         match answer {
