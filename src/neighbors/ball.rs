@@ -13,6 +13,7 @@ use std::ops::Range;
 
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::nearest;
+use crate::neighbors::occupancy::gap_to_cell;
 use crate::neighbors::search::FACE_MARGIN;
 use crate::neighbors::wide::Wide;
 
@@ -142,17 +143,7 @@ impl<'a> BallSearch<'a> {
             [0, 1, 2].map(|axis| (f64::from(query[axis]) - grid.low[axis]) / grid.cell_size);
         let own = [0, 1, 2].map(|axis| (offsets[axis].max(0.0) as u64).min(grid.dims[axis] - 1) as i64);
         let cell = |axis: usize, offset: f64| (offset.max(0.0) as u64).min(grid.dims[axis] - 1);
-        // The gap along an axis between the query and a cell, in cells: none
-        // beyond an edge cell, which takes the points a hair outside.
-        let gap = |axis: usize, at: u64| {
-            let below = if at == 0 { f64::NEG_INFINITY } else { at as f64 };
-            let above = if at == grid.dims[axis] - 1 {
-                f64::INFINITY
-            } else {
-                (at + 1) as f64
-            };
-            (below - offsets[axis]).max(offsets[axis] - above).max(0.0)
-        };
+        let gap = |axis: usize, at: u64| gap_to_cell(offsets[axis], at, grid.dims[axis]);
         let columns = grid.columns();
         near.clear();
         for &(dy, dz) in &self.row_offsets {

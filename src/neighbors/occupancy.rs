@@ -168,16 +168,7 @@ impl Occupancy {
                 cell(offsets[axis] + reach_cells),
             )
         };
-        // The gap along an axis between the query and a cell, in cells.
-        let gap = |axis: usize, cell: u64| {
-            let below = if cell == 0 { f64::NEG_INFINITY } else { cell as f64 };
-            let above = if cell == level.dims[axis] - 1 {
-                f64::INFINITY
-            } else {
-                (cell + 1) as f64
-            };
-            (below - offsets[axis]).max(offsets[axis] - above).max(0.0)
-        };
+        let gap = |axis: usize, cell: u64| gap_to_cell(offsets[axis], cell, level.dims[axis]);
         let limit = reach_cells * reach_cells;
         let [(x_low, x_high), (y_low, y_high), (z_low, z_high)] = [0, 1, 2].map(span);
         for z in z_low..=z_high {
@@ -198,6 +189,21 @@ impl Occupancy {
         }
         true
     }
+}
+
+/// The gap along an axis, in cells, between a point at `offset` cells from
+/// the grid's low corner and cell `cell` of the `cells` along that axis:
+/// none beyond an edge cell, which takes the points a hair outside the
+/// grid.
+#[inline(always)]
+pub(crate) fn gap_to_cell(offset: f64, cell: u64, cells: u64) -> f64 {
+    let below = if cell == 0 { f64::NEG_INFINITY } else { cell as f64 };
+    let above = if cell + 1 == cells {
+        f64::INFINITY
+    } else {
+        (cell + 1) as f64
+    };
+    (below - offset).max(offset - above).max(0.0)
 }
 
 #[cfg(test)]
