@@ -1,7 +1,7 @@
 //! Voxel-grid downsampling: one point per occupied voxel, at the centroid of
 //! its points. Points are scattered to the crate's shards by voxel (a run of
-//! cells each when the grid is dense enough to number its cells, hashed
-//! voxels otherwise); each shard sums its voxels in f64 in a small
+//! cells each where a box holding most of the points is dense enough to
+//! number its cells, hashed voxels elsewhere); each shard sums its voxels in f64 in a small
 //! cache-resident table, visiting its points in input order, so every sum is
 //! added in input order whatever the thread count.
 
@@ -12,7 +12,7 @@ mod sums;
 use nalgebra::{Point3, Vector3};
 
 use self::assembly::{FinishedShard, assemble};
-use self::grid::{DenseGrid, Grid, INDEX_BITS};
+use self::grid::{DenseCore, Grid, INDEX_BITS, SplitCore};
 use self::sums::{CarriedNormal, Member, ShardSums, SumHashed, sum_dense};
 use crate::check;
 use crate::cloud::PointCloud;
@@ -25,8 +25,9 @@ use crate::kernel::simd;
 /// How the voxels are spread over the shards.
 #[derive(Clone, Copy)]
 enum Layout {
-    /// By runs of numbered cells.
-    Dense(DenseGrid),
+    /// By runs of the numbered cells of a box holding most of the points,
+    /// by a hash of each voxel outside it.
+    Dense(DenseCore),
     /// By a hash of each voxel.
     Hashed(Grid),
 }
@@ -75,7 +76,7 @@ impl PointCloud {
                 ),
             ));
         }
-        let layout = DenseGrid::new(grid, last, positions.len()).map_or(Layout::Hashed(grid), Layout::Dense);
+        let layout = DenseCore::of_cloud(grid, last, positions).map_or(Layout::Hashed(grid), Layout::Dense);
         Ok(assemble(&self.voxels(layout), positions.len()))
     }
 
@@ -93,8 +94,24 @@ impl PointCloud {
     fn voxels_carrying<N: CarriedNormal>(&self, layout: Layout) -> Vec<FinishedShard> {
         let normals = self.normals();
         match layout {
-            Layout::Dense(grid) => {
-                self.sum_shards::<N, _, _>(&grid, |members, shard| sum_dense(members, shard, &grid, normals))
+            Layout::Dense(core) => {
+                let sum = |members: &Shards<Member<N>>, shard: usize| {
+                    if core.is_dense(shard) {
+                        sum_dense(members, shard, &core, normals)
+                    } else {
+                        simd::dispatch(SumHashed {
+                            grid: core.grid(),
+                            members,
+                            shard,
+                            normals,
+                        })
+                    }
+                };
+                if core.is_whole() {
+                    self.sum_shards::<N, _, _>(&core, sum)
+                } else {
+                    self.sum_shards::<N, _, _>(&SplitCore(core), sum)
+                }
             }
             Layout::Hashed(grid) => self.sum_shards::<N, _, _>(&grid, |members, shard| {
                 simd::dispatch(SumHashed {
@@ -174,12 +191,17 @@ mod tests {
     /// Both layouts of the same cloud and grid, when the dense one applies.
     fn both_layouts(cloud: &PointCloud, voxel_size: f64) -> Option<[PointCloud; 2]> {
         let (grid, last) = grid_of(cloud.positions(), voxel_size).unwrap();
-        let dense = DenseGrid::new(grid, last, usize::MAX)?;
+        let dense = DenseCore::whole(grid, last, u64::MAX)?;
+        Some(dense_and_hashed(cloud, grid, dense))
+    }
+
+    /// The cloud downsampled with `core` and with every voxel hashed.
+    fn dense_and_hashed(cloud: &PointCloud, grid: Grid, core: DenseCore) -> [PointCloud; 2] {
         let len = cloud.len();
-        Some([
-            assemble(&cloud.voxels(Layout::Dense(dense)), len),
+        [
+            assemble(&cloud.voxels(Layout::Dense(core)), len),
             assemble(&cloud.voxels(Layout::Hashed(grid)), len),
-        ])
+        ]
     }
 
     /// The bits of every position, normal and colour.
@@ -209,6 +231,26 @@ mod tests {
             let [dense, hashed] = both_layouts(&cloud, voxel_size).expect("at most 134^3 cells");
             prop_assert_eq!(bits(&dense), bits(&hashed));
         }
+
+        #[test]
+        fn any_core_box_gives_the_bytes_of_hashing_every_voxel(
+            positions in prop::collection::vec(prop::array::uniform3(-20.0f32..20.0), 1..400),
+            voxel_size in 0.3f64..8.0,
+            corners in prop::array::uniform3((0.0f64..1.0, 0.0f64..1.0)),
+        ) {
+            let cloud = attributed(positions);
+            let (grid, last) = grid_of(cloud.positions(), voxel_size).unwrap();
+            let ends = |axis: usize| {
+                let (a, b) = corners[axis];
+                let [a, b] = [a, b].map(|t| (t * f64::from(last[axis])).round() as u32);
+                (a.min(b), a.max(b))
+            };
+            let [x, y, z] = [0, 1, 2].map(ends);
+            let core = DenseCore::split(grid, [x.0, y.0, z.0], [x.1, y.1, z.1], u64::MAX)
+                .expect("at most 134^3 cells");
+            let [dense, hashed] = dense_and_hashed(&cloud, grid, core);
+            prop_assert_eq!(bits(&dense), bits(&hashed));
+        }
     }
 
     #[test]
@@ -219,6 +261,34 @@ mod tests {
             assert_eq!(dense.positions(), hashed.positions());
             assert_eq!(dense.colors(), hashed.colors());
         }
+    }
+
+    #[test]
+    fn a_dense_shard_with_as_many_voxels_as_a_u16_counts_keeps_them_apart() {
+        // A grid of 64 x 256 x 256 unit cells: 2^22 cells in 64 shards of
+        // 2^16, the first of them the slab x = 0, every cell of it holding
+        // two points, so that the voxel in the shard's last slot is found
+        // again.
+        let slab = (0..2 << 16).map(|i| {
+            let cell = i % (1 << 16);
+            [
+                0.25 + (i >> 16) as f32 * 0.5,
+                (cell >> 8) as f32 + 0.5,
+                (cell & 255) as f32 + 0.5,
+            ]
+        });
+        let rest = (0..200_000).map(|i| {
+            [
+                (1 + i % 63) as f32 + 0.5,
+                (i / 63 % 256) as f32 + 0.5,
+                (i * 7 % 256) as f32 + 0.5,
+            ]
+        });
+        let corner = std::iter::once([63.5, 255.5, 255.5]);
+        let cloud = attributed(slab.chain(rest).chain(corner).collect());
+        let [dense, hashed] = both_layouts(&cloud, 1.0).unwrap();
+        assert!(dense.len() > 1 << 16);
+        assert_eq!(bits(&dense), bits(&hashed));
     }
 
     #[test]

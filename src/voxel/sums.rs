@@ -6,7 +6,7 @@ use bytemuck::Zeroable;
 use hashbrown::HashTable;
 use nalgebra::{Point3, Vector3};
 
-use super::grid::{DenseGrid, Grid};
+use super::grid::{DenseCore, Grid};
 use crate::kernel::shards::{self, Shards};
 use crate::kernel::simd::Kernel;
 
@@ -26,7 +26,7 @@ pub(super) struct Member<N> {
     color: [u8; 3],
     /// The point's index less that of its work unit's first point.
     offset: u16,
-    /// The point's cell in its shard's run of a [`DenseGrid`].
+    /// The point's cell in its shard's run of a [`DenseCore`].
     cell: u16,
 }
 
@@ -132,30 +132,84 @@ impl<'a> ShardSums<'a> {
     }
 }
 
-/// The voxels of shard `shard` of a [`DenseGrid`]: each member's cell number
-/// looks its voxel up in a table of the shard's run of cells.
+/// The voxels of dense shard `shard` of a [`DenseCore`]: each member's
+/// cell number looks its voxel up in a table of the shard's run of cells,
+/// of `u16` slots unless the shard has as many members as a `u16` counts.
 pub(super) fn sum_dense<'a, N: CarriedNormal>(
     members: &Shards<Member<N>>,
     shard: usize,
-    grid: &DenseGrid,
+    core: &DenseCore,
     normals: Option<&'a [Vector3<f32>]>,
 ) -> ShardSums<'a> {
     let mut sums = ShardSums::new(normals);
-    if members.len(shard) == 0 {
-        return sums;
+    match members.len(shard) {
+        0 => {}
+        len if len < usize::from(u16::MAX) => sum_dense_in::<u16, N>(&mut sums, members, shard, core),
+        _ => sum_dense_in::<u32, N>(&mut sums, members, shard, core),
     }
-    let mut slots = vec![u16::MAX; grid.cells_per_shard()];
+    sums
+}
+
+/// A dense shard's table entry: the slot of a cell's voxel among the
+/// shard's sums, [`DenseSlot::EMPTY`] for a cell without one.
+trait DenseSlot: Copy + Eq {
+    /// The entry of a cell without a voxel.
+    const EMPTY: Self;
+
+    /// The entry of slot `slot`, below `EMPTY`.
+    fn of(slot: usize) -> Self;
+
+    /// The slot.
+    fn slot(self) -> usize;
+}
+
+impl DenseSlot for u16 {
+    const EMPTY: Self = u16::MAX;
+
+    #[inline(always)]
+    fn of(slot: usize) -> Self {
+        slot as u16
+    }
+
+    #[inline(always)]
+    fn slot(self) -> usize {
+        usize::from(self)
+    }
+}
+
+impl DenseSlot for u32 {
+    const EMPTY: Self = u32::MAX;
+
+    #[inline(always)]
+    fn of(slot: usize) -> Self {
+        slot as u32
+    }
+
+    #[inline(always)]
+    fn slot(self) -> usize {
+        self as usize
+    }
+}
+
+/// Adds the members of dense shard `shard` to `sums`, through a table of
+/// `S` slots (each below `S::EMPTY`, the shard having fewer members).
+fn sum_dense_in<S: DenseSlot, N: CarriedNormal>(
+    sums: &mut ShardSums,
+    members: &Shards<Member<N>>,
+    shard: usize,
+    core: &DenseCore,
+) {
+    let mut slots = vec![S::EMPTY; core.cells_per_shard()];
     for (first, run) in members.runs(shard) {
         for member in run {
             let index = first + usize::from(member.offset);
             let slot = &mut slots[usize::from(member.cell)];
-            if *slot == u16::MAX {
-                *slot = sums.open(index) as u16;
+            if *slot == S::EMPTY {
+                *slot = S::of(sums.open(index));
             }
-            sums.add(usize::from(*slot), member);
+            sums.add(slot.slot(), member);
         }
     }
-    sums
 }
 
 /// The voxels of one shard of hashed voxels, found in a hash table by their
