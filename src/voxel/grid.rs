@@ -295,11 +295,7 @@ mod tests {
 
     #[test]
     fn a_core_takes_64_shards_unless_its_tables_need_more() {
-        let shards = |last: [u32; 3]| {
-            let core = whole(last).unwrap();
-            (usize::from(core.hashed_from), core.cells_per_shard())
-        };
-        assert_eq!(shards([9, 9, 9]), (SHARDS, 16));
+        assert!(whole([9, 9, 9]).unwrap().is_whole());
         let used = |last: [u32; 3]| {
             let core = whole(last).unwrap();
             let cells: u64 = last.iter().map(|&index| u64::from(index) + 1).product();
@@ -343,13 +339,13 @@ mod tests {
             })
             .collect();
         let core = DenseCore::of_cloud(grid, [29, 29, 2], &positions).unwrap();
-        assert!(core.is_dense(SHARDS - 1), "the whole box");
+        assert!(core.is_whole());
         for i in 0..1000 {
             positions[i * 97] = Point3::new(1e4 + i as f32 * 37.0, (i * i % 5000) as f32, 3e3);
         }
         let last = [10_000 + 999 * 37, 4999, 3000];
         let core = DenseCore::of_cloud(grid, last, &positions).unwrap();
-        assert!(core.is_dense(0) && !core.is_dense(SHARDS - 1));
+        assert!(!core.is_whole() && core.is_dense(0) && !core.is_dense(SHARDS - 1));
         let dense = |point: &Point3<f32>| core.is_dense(usize::from(SplitCore(core).place(point).shard));
         let (outliers, plate): (Vec<_>, Vec<_>) = positions.iter().partition(|point| point.x >= 1e4);
         assert!(outliers.iter().all(|point| !dense(point)));

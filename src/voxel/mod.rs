@@ -1,9 +1,9 @@
 //! Voxel-grid downsampling: one point per occupied voxel, at the centroid of
 //! its points. Points are scattered to the crate's shards by voxel (a run of
 //! cells each where a box holding most of the points is dense enough to
-//! number its cells, hashed voxels elsewhere); each shard sums its voxels in f64 in a small
-//! cache-resident table, visiting its points in input order, so every sum is
-//! added in input order whatever the thread count.
+//! number its cells, hashed voxels elsewhere); each shard sums its voxels in
+//! f64 in a small cache-resident table, visiting its points in input order,
+//! so every sum is added in input order whatever the thread count.
 
 mod assembly;
 mod grid;
