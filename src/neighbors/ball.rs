@@ -33,45 +33,38 @@ const ROWS_PER_POINT: u64 = 4;
 pub(crate) struct BallSearch<'a> {
     grid: &'a NeighborGrid,
     /// For every row of cells (y, z), the position in the grid's occupied
-    /// cells of its first, then the count of occupied cells; `None` for a
-    /// grid with too many rows, whose rows are found by searching its
-    /// cells.
-    row_firsts: Option<Vec<u32>>,
+    /// cells of its first, then the count of occupied cells.
+    row_firsts: Vec<u32>,
     /// The offsets (y, z) of the rows around a query's own within
     /// [`WIDEST_BALL`] and a cell, nearest first.
     row_offsets: Vec<(i64, i64)>,
 }
 
 impl<'a> BallSearch<'a> {
-    /// Searches `grid`, with a table of its rows when it has few enough.
-    pub(crate) fn new(grid: &'a NeighborGrid) -> Self {
+    /// Searches `grid` through a table of its rows, if it has few enough
+    /// for one: without it, each row would be found by a search of the
+    /// occupied cells, and the coarse grids answer a ball's query for less.
+    pub(crate) fn new(grid: &'a NeighborGrid) -> Option<Self> {
         let [nx, ny, nz] = grid.dims;
         let rows = ny * nz;
-        let row_firsts = (rows <= ROWS_PER_POINT * grid.ids().len() as u64).then(|| {
-            let mut firsts = Vec::with_capacity(rows as usize + 1);
-            for (position, &key) in grid.cell_keys.iter().enumerate() {
-                firsts.resize((key / nx) as usize + 1, position as u32);
-            }
-            firsts.resize(rows as usize + 1, grid.cell_keys.len() as u32);
-            firsts
-        });
+        if rows > ROWS_PER_POINT * grid.ids().len() as u64 {
+            return None;
+        }
+        let mut row_firsts = Vec::with_capacity(rows as usize + 1);
+        for (position, &key) in grid.cell_keys.iter().enumerate() {
+            row_firsts.resize((key / nx) as usize + 1, position as u32);
+        }
+        row_firsts.resize(rows as usize + 1, grid.cell_keys.len() as u32);
         let reach = WIDEST_BALL.ceil() as i64 + 1;
         let mut row_offsets: Vec<(i64, i64)> = (-reach..=reach)
             .flat_map(|dz| (-reach..=reach).map(move |dy| (dy, dz)))
             .collect();
         row_offsets.sort_by_key(|&(dy, dz)| (dy * dy + dz * dz, dz, dy));
-        BallSearch {
+        Some(BallSearch {
             grid,
             row_firsts,
             row_offsets,
-        }
-    }
-
-    /// Whether the grid has few enough rows for a table of them: without
-    /// one, each row is found by a search of the occupied cells, and the
-    /// coarse grids answer a ball's query for less.
-    pub(crate) fn has_table(&self) -> bool {
-        self.row_firsts.is_some()
+        })
     }
 
     /// The radius in cells of the ball of f32 squared distance `reach`,
@@ -89,10 +82,7 @@ impl<'a> BallSearch<'a> {
         let [nx, ny, _] = grid.dims;
         let row = z * ny + y;
         let (start, end) = (row * nx + low_x, row * nx + high_x + 1);
-        let Some(firsts) = &self.row_firsts else {
-            return grid.row_run(&mut None, start, end);
-        };
-        let cells = firsts[row as usize] as usize..firsts[row as usize + 1] as usize;
+        let cells = self.row_firsts[row as usize] as usize..self.row_firsts[row as usize + 1] as usize;
         if cells.is_empty() {
             return 0..0;
         }
@@ -206,8 +196,7 @@ mod tests {
 
         /// Points above a plate, as flying pixels above a table, each given
         /// a loose reach (its (k + 1)-th nearest among every third point):
-        /// the ball gives the brute force's mean and reach, with the table
-        /// of rows and without.
+        /// the ball gives the brute force's mean and reach.
         #[test]
         fn a_ball_gives_the_brute_force_mean(
             pixels in prop::collection::vec(
@@ -220,9 +209,9 @@ mod tests {
             let mut points: Vec<[f32; 3]> = (0..900).map(|index| [(index % 30) as f32, (index / 30) as f32, 0.0]).collect();
             points.extend(&pixels);
             let grid = NeighborGrid::new(&points, [0.0; 3], [29.0, 29.0, 20.0], cell_size);
-            let with_table = BallSearch::new(&grid);
-            prop_assert!(with_table.has_table());
-            let without_table = BallSearch { row_firsts: None, ..BallSearch::new(&grid) };
+            let ball = BallSearch::new(&grid);
+            prop_assert!(ball.is_some(), "a table of rows");
+            let ball = ball.unwrap();
             let means = brute_force(&points, k);
             let mut near = Vec::new();
             for (index, &pixel) in points.iter().enumerate().skip(900) {
@@ -236,14 +225,12 @@ mod tests {
                 loose.insert(0, 0.0);
                 let reach = loose[k];
                 let exact = sorted_squared(&points, pixel)[k];
-                for ball in [&with_table, &without_table] {
-                    match ball.mean_within(pixel, reach, k, &mut near) {
-                        Some((mean, farthest)) => {
-                            prop_assert_eq!(mean.to_bits(), means[index].to_bits());
-                            prop_assert_eq!(farthest, exact);
-                        }
-                        None => prop_assert!(ball.radius_in_cells(reach) > WIDEST_BALL),
+                match ball.mean_within(pixel, reach, k, &mut near) {
+                    Some((mean, farthest)) => {
+                        prop_assert_eq!(mean.to_bits(), means[index].to_bits());
+                        prop_assert_eq!(farthest, exact);
                     }
+                    None => prop_assert!(ball.radius_in_cells(reach) > WIDEST_BALL),
                 }
             }
         }

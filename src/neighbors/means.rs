@@ -22,6 +22,7 @@
 //! the thread count.
 
 use crate::error::Result;
+use crate::kernel::bounds::bounding_box;
 use crate::neighbors::dense::{CROWDED_BLOCK, search_crowded_blocks};
 use crate::neighbors::grid::NeighborGrid;
 use crate::neighbors::ladder::climb;
@@ -129,7 +130,7 @@ pub(crate) fn means_and_reaches(
     k: usize,
     caps: (usize, usize),
 ) -> Result<(Vec<f64>, Vec<f32>)> {
-    let (low, high) = bounds_of(points);
+    let (low, high) = bounding_box(bytemuck::cast_slice(points))?;
     let slots = MeanSlots::with_reaches(points.len());
     let indices = fill_means(points, (low, high), (k, usize::MAX), caps, &slots)?;
     let (found_means, found_reaches) = slots.into_means_and_reaches();
@@ -141,19 +142,6 @@ pub(crate) fn means_and_reaches(
         reaches[index as usize] = reach;
     }
     Ok((means, reaches))
-}
-
-/// The bounding box of `points` (finite, at least one).
-fn bounds_of(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
-    points.iter().fold(
-        ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]),
-        |(low, high), point| {
-            (
-                [0, 1, 2].map(|axis| low[axis].min(f64::from(point[axis]))),
-                [0, 1, 2].map(|axis| high[axis].max(f64::from(point[axis]))),
-            )
-        },
-    )
 }
 
 /// Finds every point's mean (see [`mean_neighbor_distances`]) and records
@@ -371,11 +359,9 @@ pub(crate) fn grid_positions(grid: &NeighborGrid, ids: &[u32]) -> Vec<u32> {
 
 #[cfg(test)]
 pub(crate) mod tests {
-    use nalgebra::Point3;
     use proptest::prelude::*;
 
     use super::*;
-    use crate::kernel::bounds::bounding_box;
     use crate::neighbors::nearest;
     use crate::neighbors::wide::Wide;
 
@@ -398,8 +384,7 @@ pub(crate) mod tests {
     }
 
     fn bounds(points: &[[f32; 3]]) -> ([f64; 3], [f64; 3]) {
-        let positions: Vec<Point3<f32>> = points.iter().map(|&point| Point3::from(point)).collect();
-        bounding_box(&positions).unwrap()
+        bounding_box(bytemuck::cast_slice(points)).unwrap()
     }
 
     /// A dense patch, a sparse halo a hundred times wider, and exact

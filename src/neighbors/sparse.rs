@@ -9,8 +9,8 @@
 //! lie beyond the k-th of those, no settled point can be nearer and the
 //! answer is the cloud's. For the others (beside a surface) that k-th
 //! distance still bounds the answer: the rows of fine cells crossing that
-//! ball hold it ([`BallSearch`]), unless the ball is too wide; those go on
-//! to the coarse grids.
+//! ball hold it ([`BallSearch`]), unless the ball is too wide or the grid
+//! has too many rows for a table of them; those go on to the coarse grids.
 
 use crate::error::Result;
 use crate::kernel::parallel;
@@ -69,10 +69,8 @@ pub(crate) fn answer_among_themselves(
                 let (point, reach) = (sparse[index], reaches[index]);
                 if others.none_within(point, reach) {
                     Some((sparse_means[index], reach))
-                } else if ball.has_table() {
-                    ball.mean_within(point, reach, k, &mut near)
                 } else {
-                    None
+                    ball.as_ref()?.mean_within(point, reach, k, &mut near)
                 }
             })
             .collect::<Vec<_>>()
